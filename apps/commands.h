@@ -1,0 +1,14 @@
+// The trc subcommands. Each returns the process exit status and throws
+// InputError for bad input (status 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace trc {
+
+int renderCommand(const std::vector<std::string> &args);
+int infoCommand(const std::vector<std::string> &args);
+int diffCommand(const std::vector<std::string> &args);
+
+} // namespace trc

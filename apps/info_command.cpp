@@ -1,0 +1,102 @@
+#include "apps/commands.h"
+#include "apps/options.h"
+
+#include "radiance/effects.h"
+
+#include <iostream>
+#include <map>
+
+namespace trc {
+
+static const CommandSpec &infoSpec() {
+    static const CommandSpec spec{"info",
+                                  "SCENE.json [--json]",
+                                  "Describes a scene: objects, materials, lights, frames, and the effects it calls for\n"
+                                  "(glossy materials, what moves, emitters), which decide what trc simulates.",
+                                  {{"json", "", "", "print JSON instead of text"}},
+                                  1};
+    return spec;
+}
+
+static nlohmann::json describe(const Scene &scene) {
+    nlohmann::json objects = nlohmann::json::array();
+    for (const Object &o : scene.objects) {
+        std::vector<std::string> mats;
+        for (size_t p = 0; p < o.primitiveCount(); ++p) {
+            const std::string &n = scene.materials[size_t(o.materialOf(p))].name;
+            if (std::find(mats.begin(), mats.end(), n) == mats.end()) mats.push_back(n);
+        }
+        objects.push_back({{"name", o.name},
+                           {"shape", o.isSphere ? "sphere" : "mesh"},
+                           {"triangles", o.isSphere ? 0 : o.mesh.triangles.size()},
+                           {"material", mats.size() == 1 ? nlohmann::json(mats[0]) : nlohmann::json(mats)},
+                           {"animated", o.track.animated()}});
+    }
+    std::map<std::string, std::vector<std::string>> byType;
+    for (const Material &m : scene.materials) byType[m.type].push_back(m.name);
+    nlohmann::json lights = nlohmann::json::array();
+    for (const PointLight &l : scene.lights)
+        lights.push_back({{"type", "point"},
+                          {"position", {l.position.x(), l.position.y(), l.position.z()}},
+                          {"intensity", {l.intensity.x(), l.intensity.y(), l.intensity.z()}},
+                          {"animated", l.track.animated()}});
+    return {{"scene", scene.path},
+            {"frames", scene.frames},
+            {"resolution", {scene.width, scene.height}},
+            {"fov", scene.fov},
+            {"triangles", scene.triangleCount()},
+            {"skipped_degenerate_triangles", scene.skippedDegenerateTriangles},
+            {"objects", objects},
+            {"materials", byType},
+            {"lights", lights},
+            {"effects", analyzeEffects(scene).toJson()}};
+}
+
+static std::string joined(const std::vector<std::string> &v) {
+    std::string s;
+    for (const std::string &x : v) s += (s.empty() ? "" : ", ") + x;
+    return s.empty() ? "none" : s;
+}
+
+static void printText(const Scene &scene, const nlohmann::json &d) {
+    const Effects e = analyzeEffects(scene);
+    std::cout << "scene      " << scene.path << "\n"
+              << "frames     " << scene.frames << "\n"
+              << "resolution " << scene.width << "x" << scene.height << ", fov " << scene.fov << " (horizontal)\n"
+              << "triangles  " << scene.triangleCount() << "\n\nobjects:\n";
+    for (const auto &o : d["objects"])
+        std::cout << "  " << o["name"].get<std::string>() << ": " << o["shape"].get<std::string>()
+                  << (o["shape"] == "mesh" ? ", " + std::to_string(o["triangles"].get<size_t>()) + " triangles" : std::string()) << ", material "
+                  << (o["material"].is_string() ? o["material"].get<std::string>() : o["material"].dump()) << (o["animated"].get<bool>() ? ", animated" : ", static")
+                  << "\n";
+    std::cout << "\nmaterials:\n";
+    for (const auto &kv : d["materials"].items()) std::cout << "  " << kv.key() << ": " << joined(kv.value().get<std::vector<std::string>>()) << "\n";
+    std::cout << "\nlights: " << scene.lights.size() << " point light(s), " << e.areaEmitters << " area emitter object(s)\n"
+              << "\neffects the scene calls for:\n"
+              << "  glossy materials:  " << joined(e.glossyMaterials) << (e.glossy() ? " -> radiance (SH) records" : " -> irradiance records only") << "\n"
+              << "  moving objects:    " << joined(e.movingObjects) << "\n"
+              << "  moving lights:     " << (e.lightsMove() ? "yes" : "no") << " (" << e.movingEmitters.size() << " emitter object(s), "
+              << e.movingPointLights << " point light(s))\n"
+              << "  moving camera:     " << (e.cameraMoves ? "yes" : "no") << "\n"
+              << "  lighting changes:  " << (e.lightingChanges() ? "yes -> temporal record updates" : "no -> records never expire") << "\n"
+              << "  emitters:          " << (e.hasLight() ? "yes" : "none (the image is black)") << "\n";
+}
+
+int infoCommand(const std::vector<std::string> &argv) {
+    const CommandSpec &spec = infoSpec();
+    const ParsedArgs args = parseArgs(spec, argv);
+    if (args.help) {
+        std::cout << helpText(spec);
+        return 0;
+    }
+    const Scene scene = loadScene(args.positionals[0]);
+    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    const nlohmann::json d = describe(scene);
+    if (args.has("json"))
+        std::cout << d.dump(2) << "\n";
+    else
+        printText(scene, d);
+    return 0;
+}
+
+} // namespace trc

@@ -1,0 +1,114 @@
+#include "apps/render_settings.h"
+
+#include "core/error.h"
+
+namespace trc {
+
+const CommandSpec &renderCommandSpec() {
+    static const CommandSpec spec{
+        "render",
+        "SCENE.json [options]",
+        "Renders the frames of an animated scene to OUT/frame_NNNN.exr (linear RGB float),\n"
+        "OUT/frame_NNNN.png (sRGB preview) and OUT/stats.json. Options not given on the\n"
+        "command line come from the scene's \"render\" block, then from the defaults below.",
+        {
+            {"out", "DIR", "out/<scene name>", "output directory"},
+            {"mode", "MODE", "pt", "pt | diffuse | radiance | auto (this build implements pt)"},
+            {"spp", "N", "16", "samples per pixel (stratified, box filter)"},
+            {"bounces", "B", "3", "indirect bounces; 0 = direct light only (Mitsuba max_depth = B + 2)"},
+            {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
+            {"resolution", "WxH", "the scene's", "image size"},
+            {"threads", "N", "0 = all cores", "render threads"},
+            {"seed", "S", "0", "random seed; the same seed gives the same pixels"},
+            {"exposure", "STOPS", "0", "exposure of the PNG previews (EXR stays linear)"},
+            {"quiet", "", "", "no progress on stderr"},
+        },
+        1};
+    return spec;
+}
+
+namespace {
+
+/// Where one setting came from, for messages, and its text.
+struct Source {
+    std::string text, where;
+};
+
+/// The option's value from the command line, else the scene's render block.
+std::optional<Source> lookup(const Scene &scene, const ParsedArgs &args, const std::string &name) {
+    if (auto v = args.get(name)) return Source{*v, "trc render: --" + name};
+    const auto &block = scene.renderDefaults;
+    if (!block.contains(name)) return std::nullopt;
+    const nlohmann::json &v = block.at(name);
+    const std::string where = scene.path + ": render." + name;
+    if (v.is_string()) return Source{v.get<std::string>(), where};
+    if (v.is_number_integer() || v.is_number_float()) return Source{v.dump(), where};
+    throw InputError(where + ": expected a number or a string, got " + std::string(v.type_name()));
+}
+
+void parseFrames(const Source &src, int frames, RenderJob &job) {
+    const size_t colon = src.text.find(':');
+    const int maxFrame = frames - 1;
+    if (colon == std::string::npos) {
+        job.firstFrame = job.lastFrame = parseInt(src.text, src.where, 0, maxFrame);
+        return;
+    }
+    job.firstFrame = parseInt(src.text.substr(0, colon), src.where + " (first frame)", 0, maxFrame);
+    job.lastFrame = parseInt(src.text.substr(colon + 1), src.where + " (last frame)", job.firstFrame, maxFrame);
+}
+
+void parseResolution(const Source &src, RenderJob &job) {
+    const size_t x = src.text.find('x');
+    if (x == std::string::npos) throw InputError(src.where + ": expected WxH, e.g. 320x240 (got '" + src.text + "')");
+    job.render.width = parseInt(src.text.substr(0, x), src.where + " (width)", 1, 16384);
+    job.render.height = parseInt(src.text.substr(x + 1), src.where + " (height)", 1, 16384);
+}
+
+} // namespace
+
+RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
+    for (auto it = scene.renderDefaults.begin(); it != scene.renderDefaults.end(); ++it) {
+        bool known = false;
+        for (const char *k : {"mode", "spp", "bounces", "frames", "seed", "exposure"}) known = known || it.key() == k;
+        if (!known) throw InputError(scene.path + ": render." + it.key() + ": unknown key (known: mode, spp, bounces, frames, seed, exposure)");
+    }
+    RenderJob job;
+    job.render.width = scene.width;
+    job.render.height = scene.height;
+    job.lastFrame = scene.frames - 1;
+    job.outDir = "out/" + scene.name;
+    if (auto s = lookup(scene, args, "mode")) {
+        job.mode = s->text;
+        if (job.mode != "pt" && job.mode != "diffuse" && job.mode != "radiance" && job.mode != "auto")
+            throw InputError(s->where + ": unknown mode '" + job.mode + "' (known: pt, diffuse, radiance, auto)");
+    }
+    if (auto s = lookup(scene, args, "spp")) job.render.spp = parseInt(s->text, s->where, 1, 1 << 20);
+    if (auto s = lookup(scene, args, "bounces")) job.render.pt.bounces = parseInt(s->text, s->where, 0, 1000);
+    if (auto s = lookup(scene, args, "frames")) parseFrames(*s, scene.frames, job);
+    if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
+    if (auto s = lookup(scene, args, "exposure")) job.exposure = parseFloat(s->text, s->where);
+    if (auto v = args.get("resolution")) parseResolution({*v, "trc render: --resolution"}, job);
+    if (auto v = args.get("threads")) job.threads = parseInt(*v, "trc render: --threads", 0, 4096);
+    if (auto v = args.get("out")) {
+        if (v->empty()) throw InputError("trc render: --out: empty directory name");
+        job.outDir = *v;
+    }
+    job.quiet = args.has("quiet");
+    return job;
+}
+
+nlohmann::json RenderJob::toJson(int effectiveThreads) const {
+    return {{"mode", mode},
+            {"spp", render.spp},
+            {"bounces", render.pt.bounces},
+            {"rr_depth", render.pt.rrDepth},
+            {"frames", {firstFrame, lastFrame}},
+            {"resolution", {render.width, render.height}},
+            {"threads", effectiveThreads},
+            {"seed", render.seed},
+            {"exposure", exposure},
+            {"out", outDir},
+            {"quiet", quiet}};
+}
+
+} // namespace trc

@@ -1,0 +1,22 @@
+// Lambertian reflection, "type": "diffuse".
+//
+// Parameters:
+//   albedo  [r, g, b] in [0, 1]  default [0.5, 0.5, 0.5]   f = albedo / pi
+#pragma once
+
+#include "brdf/bsdf.h"
+
+namespace trc {
+
+class Diffuse final : public Bsdf {
+public:
+    explicit Diffuse(const Color3f &albedo) : albedo_(albedo) {}
+    Color3f eval(const Vector3f &wi, const Vector3f &wo) const override;
+    bool isGlossy() const override { return false; }
+    const Color3f &albedo() const { return albedo_; }
+
+private:
+    Color3f albedo_;
+};
+
+} // namespace trc

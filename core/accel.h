@@ -1,0 +1,58 @@
+// Embree 3 ray tracing of a Scene at one frame. Each object is its own Embree
+// scene (built once, in model space); a top-level scene instances them with the
+// object's transform at the current frame, so rigid animation only re-commits
+// the instances.
+#pragma once
+
+#include "core/ray.h"
+#include "core/scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+namespace trc {
+
+struct Hit {
+    float t = 0.0f;
+    Point3f p = Point3f::Zero();   ///< world-space hit point
+    Normal3f ng = Normal3f::UnitZ(); ///< unit geometric normal (triangle winding / sphere outward)
+    Normal3f ns = Normal3f::UnitZ(); ///< unit shading normal (interpolated vertex normals, else ng)
+    uint32_t object = 0, prim = 0;
+};
+
+class Accel {
+public:
+    explicit Accel(const Scene &scene);
+    ~Accel();
+    Accel(const Accel &) = delete;
+    Accel &operator=(const Accel &) = delete;
+
+    /// Places every object at time t (in frames) and rebuilds the top level.
+    void setFrame(float t);
+    float frame() const { return frame_; }
+
+    /// Closest hit in (ray.tmin, ray.tmax).
+    bool intersect(const Ray &ray, Hit &hit) const;
+    /// Any hit in (ray.tmin, ray.tmax).
+    bool occluded(const Ray &ray) const;
+
+    const Similarity &transform(size_t object) const { return transforms_[object]; }
+    /// The largest coordinate magnitude of the scene at this frame (>= a tiny
+    /// positive value), the unit of offsetRayOrigin.
+    float sceneScale() const { return sceneScale_; }
+    const Scene &scene() const { return scene_; }
+
+private:
+    void fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const;
+
+    const Scene &scene_;
+    RTCDevice device_ = nullptr;
+    RTCScene top_ = nullptr;
+    std::vector<RTCScene> prototypes_;
+    std::vector<RTCGeometry> instances_;
+    std::vector<Similarity> transforms_, inverses_;
+    float frame_ = -1.0f, sceneScale_ = 1.0f;
+};
+
+} // namespace trc

@@ -1,0 +1,26 @@
+// Wavefront OBJ loading with tinyobjloader: polygons fan-triangulated, vertex
+// normals kept when present, degenerate triangles skipped and counted, MTL
+// materials mapped to trc materials (Kd -> diffuse, Ks/Ns -> phong, Ke -> emitter).
+#pragma once
+
+#include "core/scene.h"
+
+#include <string>
+#include <vector>
+
+namespace trc {
+
+struct ObjMesh {
+    TriangleMesh mesh;                 ///< triangleMaterial indexes mtlMaterials, -1 where a face has none
+    std::vector<Material> mtlMaterials;
+    size_t skippedDegenerate = 0;
+};
+
+/// Loads `path`; throws InputError "PATH: line N: ..." (or "PATH: ...") on a
+/// missing or unreadable file, a face index out of range, or no triangles.
+ObjMesh loadObj(const std::string &path);
+
+/// Area-weighted smooth vertex normals (replaces mesh.normals).
+void computeSmoothNormals(TriangleMesh &mesh);
+
+} // namespace trc

@@ -1,0 +1,70 @@
+#include "core/shading.h"
+
+namespace trc {
+
+ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f &wo) {
+    ShadingPoint sp;
+    sp.hit = hit;
+    sp.wo = wo;
+    sp.material = &scene.materials[size_t(scene.objects[hit.object].materialOf(hit.prim))];
+    const bool flip = hit.ng.dot(wo) < 0.0f;
+    sp.ng = flip ? Normal3f(-hit.ng) : hit.ng;
+    sp.frame = Frame(flip ? Normal3f(-hit.ns) : hit.ns);
+    return sp;
+}
+
+Color3f emitted(const ShadingPoint &sp) {
+    if (!sp.material->isEmitter()) return Color3f::Zero();
+    return sp.hit.ng.dot(sp.wo) > 0.0f ? sp.material->radiance : Color3f::Zero();
+}
+
+/// f(wi, wo) cos(theta_i) at sp for world direction wi, zero when wi leaves
+/// below the geometric surface (no light through the surface via shading normals).
+static Color3f bsdfCos(const ShadingPoint &sp, const Vector3f &wi) {
+    if (wi.dot(sp.ng) <= 0.0f) return Color3f::Zero();
+    const Vector3f wiL = sp.frame.toLocal(wi), woL = sp.frame.toLocal(sp.wo);
+    return sp.material->bsdf->eval(wiL, woL) * std::max(0.0f, wiL.z());
+}
+
+/// Radiance arriving from target (offset away from its surface along targetN
+/// toward the shading point) is unblocked.
+static bool visible(const Accel &accel, const ShadingPoint &sp, const Point3f &target, RayCounters &rays) {
+    const float scale = accel.sceneScale();
+    const Point3f o = sp.spawnOrigin(target - sp.hit.p, scale);
+    const Vector3f d = target - o;
+    const float dist = d.norm();
+    if (!(dist > 0.0f)) return false;
+    ++rays.shadow;
+    return !accel.occluded(Ray(o, d / dist, dist * (1.0f - 1e-5f)));
+}
+
+Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, PCG32 &rng, RayCounters &rays) {
+    Color3f L = Color3f::Zero();
+    const float scale = accel.sceneScale();
+    if (emitters.hasArea()) {
+        const float uSel = rng.nextFloat();
+        const Point2f u2(rng.nextFloat(), rng.nextFloat());
+        const EmitterSample es = emitters.sampleArea(uSel, u2);
+        const Vector3f toLight = es.p - sp.hit.p;
+        const float dist2 = toLight.squaredNorm();
+        if (dist2 > 0.0f && es.pdfArea > 0.0f) {
+            const Vector3f wi = toLight / std::sqrt(dist2);
+            const float cosLight = -es.n.dot(wi);
+            const Color3f f = cosLight > 0.0f ? bsdfCos(sp, wi) : Color3f::Zero();
+            if ((f > 0.0f).any()) {
+                const Point3f target = offsetRayOrigin(es.p, es.n, scale);
+                if (visible(accel, sp, target, rays)) L += f * es.radiance * (cosLight / (dist2 * es.pdfArea));
+            }
+        }
+    }
+    for (const PointLightState &pl : emitters.pointLights()) {
+        const Vector3f toLight = pl.position - sp.hit.p;
+        const float dist2 = toLight.squaredNorm();
+        if (!(dist2 > 0.0f)) continue;
+        const Color3f f = bsdfCos(sp, toLight / std::sqrt(dist2));
+        if ((f > 0.0f).any() && visible(accel, sp, pl.position, rays)) L += f * pl.intensity / dist2;
+    }
+    return L;
+}
+
+} // namespace trc

@@ -1,0 +1,26 @@
+// Named statistics counters (pbrt-v4's STAT_COUNTER idea as a plain struct)
+// and process memory.
+#pragma once
+
+#include <cstdint>
+
+namespace trc {
+
+/// Rays traced, by purpose. Accumulated per tile, summed per frame.
+struct RayCounters {
+    uint64_t camera = 0;   ///< primary rays
+    uint64_t shadow = 0;   ///< visibility rays toward lights
+    uint64_t indirect = 0; ///< scattered rays past the first hit
+
+    RayCounters &operator+=(const RayCounters &o) {
+        camera += o.camera;
+        shadow += o.shadow;
+        indirect += o.indirect;
+        return *this;
+    }
+};
+
+/// Peak resident set size of this process so far, in MiB.
+double peakRssMb();
+
+} // namespace trc

@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(build-essential cmake ninja-build pkg-config git
+PACKAGES=(build-essential cmake ninja-build pkg-config git ca-certificates
           libembree-dev libeigen3-dev libopenexr-dev libimath-dev libtinyobjloader-dev
           catch2 libtbb-dev nlohmann-json3-dev libstb-dev
           python3 python3-venv libllvm19)

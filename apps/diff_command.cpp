@@ -22,12 +22,8 @@ static const CommandSpec &diffSpec() {
 }
 
 int diffCommand(const std::vector<std::string> &argv) {
-    const CommandSpec &spec = diffSpec();
-    const ParsedArgs args = parseArgs(spec, argv);
-    if (args.help) {
-        std::cout << helpText(spec);
-        return 0;
-    }
+    const ParsedArgs args = parseArgs(diffSpec(), argv);
+    if (printHelpIfAsked(diffSpec(), args)) return 0;
     const Image a = readExr(args.positionals[0]), b = readExr(args.positionals[1]);
     if (a.width != b.width || a.height != b.height)
         throw InputError("trc diff: " + args.positionals[0] + " is " + std::to_string(a.width) + "x" + std::to_string(a.height) + " but " +

@@ -83,12 +83,8 @@ static void printText(const Scene &scene, const nlohmann::json &d) {
 }
 
 int infoCommand(const std::vector<std::string> &argv) {
-    const CommandSpec &spec = infoSpec();
-    const ParsedArgs args = parseArgs(spec, argv);
-    if (args.help) {
-        std::cout << helpText(spec);
-        return 0;
-    }
+    const ParsedArgs args = parseArgs(infoSpec(), argv);
+    if (printHelpIfAsked(infoSpec(), args)) return 0;
     const Scene scene = loadScene(args.positionals[0]);
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
     const nlohmann::json d = describe(scene);

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 
 namespace trc {
@@ -65,6 +66,11 @@ std::string helpText(const CommandSpec &spec) {
     }
     s << "  --help                   show this help\n";
     return s.str();
+}
+
+bool printHelpIfAsked(const CommandSpec &spec, const ParsedArgs &args) {
+    if (args.help) std::cout << helpText(spec);
+    return args.help;
 }
 
 int parseInt(const std::string &text, const std::string &where, int minValue, int maxValue) {

@@ -38,6 +38,8 @@ struct ParsedArgs {
 ParsedArgs parseArgs(const CommandSpec &spec, const std::vector<std::string> &args);
 
 std::string helpText(const CommandSpec &spec);
+/// Prints the help text to stdout when --help was given; true if it was.
+bool printHelpIfAsked(const CommandSpec &spec, const ParsedArgs &args);
 
 /// Value parsers; `where` names the source in messages ("trc render: --spp" or
 /// "scene.json: render.spp"). They throw InputError.

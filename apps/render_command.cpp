@@ -34,12 +34,8 @@ static void refuseUnimplementedMode(const std::string &mode) {
 }
 
 int renderCommand(const std::vector<std::string> &argv) {
-    const CommandSpec &spec = renderCommandSpec();
-    const ParsedArgs args = parseArgs(spec, argv);
-    if (args.help) {
-        std::cout << helpText(spec);
-        return 0;
-    }
+    const ParsedArgs args = parseArgs(renderCommandSpec(), argv);
+    if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
     const Scene scene = loadScene(args.positionals[0]);
     const RenderJob job = resolveRenderJob(scene, args);
     refuseUnimplementedMode(job.mode);

@@ -40,7 +40,9 @@ void ProgressReporter::print(bool final) {
     const int filled = int(frac * kWidth);
     for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
     bar[kWidth] = 0;
-    if (final)
+    if (final && !tty_)
+        std::fprintf(stderr, "%s: %llu/%llu tiles, %.1fs\n", label_.c_str(), (unsigned long long)d, (unsigned long long)total_, elapsed);
+    else if (final)
         std::fprintf(stderr, "\r%s [%s] %llu/%llu tiles, %.1fs\x1b[K\n", label_.c_str(), bar, (unsigned long long)d, (unsigned long long)total_, elapsed);
     else
         std::fprintf(stderr, "\r%s [%s] %llu/%llu tiles, ETA %.0fs\x1b[K", label_.c_str(), bar, (unsigned long long)d, (unsigned long long)total_,

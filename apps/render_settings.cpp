@@ -16,6 +16,8 @@ const CommandSpec &renderCommandSpec() {
             {"mode", "MODE", "pt", "pt | diffuse | radiance | auto (this build implements pt)"},
             {"spp", "N", "16", "samples per pixel (stratified, box filter)"},
             {"bounces", "B", "3", "indirect bounces; 0 = direct light only (Mitsuba max_depth = B + 2)"},
+            {"mis", "on|off", "on", "pt: combine light and BSDF sampling by the power heuristic, or light sampling only"},
+            {"rr-depth", "N", "5", "pt: Russian roulette from bounce N on"},
             {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
             {"resolution", "WxH", "the scene's", "image size"},
             {"threads", "N", "0 = all cores", "render threads"},
@@ -69,8 +71,9 @@ void parseResolution(const Source &src, RenderJob &job) {
 RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     for (auto it = scene.renderDefaults.begin(); it != scene.renderDefaults.end(); ++it) {
         bool known = false;
-        for (const char *k : {"mode", "spp", "bounces", "frames", "seed", "exposure"}) known = known || it.key() == k;
-        if (!known) throw InputError(scene.path + ": render." + it.key() + ": unknown key (known: mode, spp, bounces, frames, seed, exposure)");
+        for (const char *k : {"mode", "spp", "bounces", "mis", "rr-depth", "frames", "seed", "exposure"}) known = known || it.key() == k;
+        if (!known)
+            throw InputError(scene.path + ": render." + it.key() + ": unknown key (known: mode, spp, bounces, mis, rr-depth, frames, seed, exposure)");
     }
     RenderJob job;
     job.render.width = scene.width;
@@ -84,6 +87,11 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     }
     if (auto s = lookup(scene, args, "spp")) job.render.spp = parseInt(s->text, s->where, 1, 1 << 20);
     if (auto s = lookup(scene, args, "bounces")) job.render.pt.bounces = parseInt(s->text, s->where, 0, 1000);
+    if (auto s = lookup(scene, args, "mis")) {
+        if (s->text != "on" && s->text != "off") throw InputError(s->where + ": expected on or off (got '" + s->text + "')");
+        job.render.pt.mis = s->text == "on";
+    }
+    if (auto s = lookup(scene, args, "rr-depth")) job.render.pt.rrDepth = parseInt(s->text, s->where, 1, 1000);
     if (auto s = lookup(scene, args, "frames")) parseFrames(*s, scene.frames, job);
     if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
     if (auto s = lookup(scene, args, "exposure")) job.exposure = parseFloat(s->text, s->where);
@@ -101,6 +109,7 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
     return {{"mode", mode},
             {"spp", render.spp},
             {"bounces", render.pt.bounces},
+            {"mis", render.pt.mis ? "on" : "off"},
             {"rr_depth", render.pt.rrDepth},
             {"frames", {firstFrame, lastFrame}},
             {"resolution", {render.width, render.height}},

@@ -1,5 +1,7 @@
 #include "brdf/ggx.h"
 
+#include "core/sampling.h"
+
 namespace trc {
 
 float GGX::distribution(const Vector3f &h) const {
@@ -23,6 +25,35 @@ Color3f GGX::eval(const Vector3f &wi, const Vector3f &wo) const {
     const Vector3f h = (wi + wo).normalized();
     const float spec = distribution(h) * smithG1(wi) * smithG1(wo) / (4.0f * wi.z() * wo.z());
     return diffuse_ * kInvPi + specular_ * spec;
+}
+
+Vector3f GGX::sampleVisibleNormal(const Vector3f &wo, const Point2f &u) const {
+    // Heitz 2018, Listing 1: stretch, sample a disk projected onto the hemisphere, unstretch.
+    const Vector3f vh = Vector3f(alpha_ * wo.x(), alpha_ * wo.y(), wo.z()).normalized();
+    const float lensq = vh.x() * vh.x() + vh.y() * vh.y();
+    const Vector3f t1 = lensq > 0.0f ? Vector3f(-vh.y(), vh.x(), 0.0f) / std::sqrt(lensq) : Vector3f(1, 0, 0);
+    const Vector3f t2 = vh.cross(t1);
+    const float r = std::sqrt(u.x()), phi = 2.0f * kPi * u.y();
+    const float p1 = r * std::cos(phi), s = 0.5f * (1.0f + vh.z());
+    const float p2 = (1.0f - s) * safeSqrt(1.0f - p1 * p1) + s * r * std::sin(phi);
+    const Vector3f nh = p1 * t1 + p2 * t2 + safeSqrt(1.0f - p1 * p1 - p2 * p2) * vh;
+    return Vector3f(alpha_ * nh.x(), alpha_ * nh.y(), std::max(1e-6f, nh.z())).normalized();
+}
+
+BsdfSample GGX::sample(const Vector3f &wo, const Point2f &u, float uLobe) const {
+    if (wo.z() <= 0.0f) return BsdfSample();
+    if (uLobe >= pSpecular_) return finishSample(*this, squareToCosineHemisphere(u), wo);
+    const Vector3f h = sampleVisibleNormal(wo, u);
+    return finishSample(*this, (2.0f * wo.dot(h) * h - wo).normalized(), wo);
+}
+
+float GGX::pdf(const Vector3f &wi, const Vector3f &wo) const {
+    if (!bothAbove(wi, wo)) return 0.0f;
+    const Vector3f h = (wi + wo).normalized();
+    // Visible-normal density D_wo(h) = G1(wo) max(0, wo.h) D(h) / cos(theta_o) (Heitz 2018, eq. 2),
+    // times the reflection Jacobian 1 / (4 wo.h).
+    const float spec = smithG1(wo) * distribution(h) / (4.0f * wo.z());
+    return (1.0f - pSpecular_) * squareToCosineHemispherePdf(wi) + pSpecular_ * spec;
 }
 
 } // namespace trc

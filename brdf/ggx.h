@@ -1,13 +1,15 @@
 // Microfacet reflection with the GGX (Trowbridge-Reitz) distribution and Fresnel 1,
 // "type": "ggx":
 //   f = diffuse/pi + specular * D(h) G1(wi) G1(wo) / (4 |cos theta_i| |cos theta_o|),
-// equal to Mitsuba 3's roughconductor (distribution ggx, material "none",
-// sample_visible irrelevant for eval) scaled by `specular`.
+// equal to Mitsuba 3's roughconductor (distribution ggx, material "none")
+// scaled by `specular`.
 //
 // Parameters:
 //   diffuse   [r, g, b] >= 0   default [0, 0, 0]
 //   specular  [r, g, b] >= 0   default [1, 1, 1]
 //   alpha     roughness > 0    default 0.1 (Mitsuba 3's default)
+// Sampling: the diffuse lobe by cosine, the specular lobe by the distribution
+// of visible normals (Heitz 2018), chosen in proportion to the lobes' luminances.
 #pragma once
 
 #include "brdf/bsdf.h"
@@ -17,18 +19,23 @@ namespace trc {
 class GGX final : public Bsdf {
 public:
     GGX(const Color3f &diffuse, const Color3f &specular, float alpha)
-        : diffuse_(diffuse), specular_(specular), alpha_(alpha) {}
+        : diffuse_(diffuse), specular_(specular), alpha_(alpha), pSpecular_(specularLobeProbability(diffuse, specular)) {}
     Color3f eval(const Vector3f &wi, const Vector3f &wo) const override;
+    BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const override;
+    float pdf(const Vector3f &wi, const Vector3f &wo) const override;
     bool isGlossy() const override { return (specular_ > 0.0f).any(); }
+    float alpha() const { return alpha_; }
 
     /// Trowbridge-Reitz normal distribution D(h) (Walter et al. 2007, eq. 33).
     float distribution(const Vector3f &h) const;
     /// Smith masking G1(v) for GGX (Walter et al. 2007, eq. 34).
     float smithG1(const Vector3f &v) const;
+    /// A visible normal for wo (Heitz 2018, "Sampling the GGX Distribution of Visible Normals", Listing 1).
+    Vector3f sampleVisibleNormal(const Vector3f &wo, const Point2f &u) const;
 
 private:
     Color3f diffuse_, specular_;
-    float alpha_;
+    float alpha_, pSpecular_;
 };
 
 } // namespace trc

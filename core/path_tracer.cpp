@@ -1,7 +1,5 @@
 #include "core/path_tracer.h"
 
-#include "core/sampling.h"
-
 namespace trc {
 
 Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, PCG32 &rng,
@@ -9,32 +7,46 @@ Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracer
     const Scene &scene = accel.scene();
     Color3f L = Color3f::Zero(), throughput = Color3f::Ones();
     ++rays.camera;
+    Hit hit;
+    if (!accel.intersect(ray, hit)) return L;
     for (int depth = 0;; ++depth) {
-        Hit hit;
-        if (!accel.intersect(ray, hit)) break;
         const ShadingPoint sp = makeShadingPoint(scene, hit, -ray.d);
         if (sp.material->isEmitter()) {
-            // Later vertices see emitters through next-event estimation only.
-            if (depth == 0) L += throughput * emitted(sp);
+            // Only the camera ray counts emission in full; later vertices add it below, MIS-weighted.
+            if (depth == 0) L += emitted(sp);
             break;
         }
-        L += throughput * directLight(accel, emitters, sp, rng, rays);
-        if (depth >= settings.bounces) break;
+        L += throughput * directLight(accel, emitters, sp, settings.mis, rng, rays);
 
-        // Cosine-weighted continuation: weight = f cos / pdf = f pi.
+        // Continue along a BSDF sample. At the last bounce it only looks for emitters (MIS's BSDF half).
+        const float uLobe = rng.nextFloat();
         const Point2f u(rng.nextFloat(), rng.nextFloat());
-        const Vector3f wiL = squareToCosineHemisphere(u);
-        const Vector3f wi = sp.frame.toWorld(wiL);
-        if (wi.dot(sp.ng) <= 0.0f || wiL.z() <= 0.0f) break;
-        throughput *= sp.material->bsdf->eval(wiL, sp.frame.toLocal(sp.wo)) * kPi;
-        if (!(throughput > 0.0f).any()) break;
-        if (depth + 1 >= std::max(settings.rrDepth, 5)) {
+        const BsdfSample bs = sp.material->bsdf->sample(sp.frame.toLocal(sp.wo), u, uLobe);
+        if (!bs.valid()) break;
+        const Vector3f wi = sp.frame.toWorld(bs.wi);
+        if (wi.dot(sp.ng) <= 0.0f) break;
+        const bool lastVertex = depth >= settings.bounces;
+        if (lastVertex && !settings.mis) break;
+        throughput *= bs.weight;
+        ray = Ray(sp.spawnOrigin(wi, accel.sceneScale()), wi);
+        ++rays.indirect;
+        if (!accel.intersect(ray, hit)) break;
+
+        const ShadingPoint next = makeShadingPoint(scene, hit, -wi);
+        if (next.material->isEmitter()) {
+            if (settings.mis) {
+                const float cosLight = next.hit.ng.dot(-wi);
+                const float pdfLight = areaToSolidAngle(emitters.pdfArea(hit.object, hit.prim), hit.t * hit.t, cosLight);
+                L += throughput * emitted(next) * powerHeuristic(bs.pdf, pdfLight);
+            }
+            break; // emitters reflect nothing
+        }
+        if (lastVertex) break;
+        if (depth + 1 >= settings.rrDepth) {
             const float q = std::min(0.95f, throughput.maxCoeff());
             if (rng.nextFloat() >= q) break;
             throughput /= q;
         }
-        ray = Ray(sp.spawnOrigin(wi, accel.sceneScale()), wi);
-        ++rays.indirect;
     }
     return L;
 }

@@ -1,4 +1,5 @@
-// Unidirectional path tracing with next-event estimation (the `pt` mode).
+// Unidirectional path tracing with next-event estimation and multiple
+// importance sampling (the `pt` mode, trc's reference).
 #pragma once
 
 #include "core/shading.h"
@@ -8,13 +9,17 @@ namespace trc {
 struct PathTracerSettings {
     /// Indirect bounces: 0 = direct light only (Mitsuba max_depth = bounces + 2). Default 3.
     int bounces = 3;
-    /// Russian roulette starts at this bounce (never before bounce 5). Default 5.
+    /// Russian roulette from this bounce on (1 = from the first indirect bounce). Default 5.
     int rrDepth = 5;
+    /// Combine light sampling and BSDF sampling of area emitters by the power
+    /// heuristic (true), or use light sampling alone (false). Default true.
+    bool mis = true;
 };
 
 /// Radiance along a camera ray. Emitters seen directly contribute their
-/// radiance; every later vertex gets direct light by next-event estimation and
-/// continues along a cosine-distributed direction (BSDF eval weights).
+/// radiance; every later vertex gets direct light by next-event estimation
+/// (MIS-weighted against the BSDF sample that continues the path) and goes on
+/// along a direction importance-sampled from its BSDF.
 Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, PCG32 &rng,
                   RayCounters &rays);
 

@@ -18,12 +18,15 @@ Color3f emitted(const ShadingPoint &sp) {
     return sp.hit.ng.dot(sp.wo) > 0.0f ? sp.material->radiance : Color3f::Zero();
 }
 
-/// f(wi, wo) cos(theta_i) at sp for world direction wi, zero when wi leaves
-/// below the geometric surface (no light through the surface via shading normals).
-static Color3f bsdfCos(const ShadingPoint &sp, const Vector3f &wi) {
-    if (wi.dot(sp.ng) <= 0.0f) return Color3f::Zero();
-    const Vector3f wiL = sp.frame.toLocal(wi), woL = sp.frame.toLocal(sp.wo);
-    return sp.material->bsdf->eval(wiL, woL) * std::max(0.0f, wiL.z());
+Color3f ShadingPoint::bsdfCos(const Vector3f &wi) const {
+    if (wi.dot(ng) <= 0.0f) return Color3f::Zero();
+    const Vector3f wiL = frame.toLocal(wi), woL = frame.toLocal(wo);
+    return material->bsdf->eval(wiL, woL) * std::max(0.0f, wiL.z());
+}
+
+float ShadingPoint::bsdfPdf(const Vector3f &wi) const {
+    if (wi.dot(ng) <= 0.0f) return 0.0f;
+    return material->bsdf->pdf(frame.toLocal(wi), frame.toLocal(wo));
 }
 
 /// Radiance arriving from target (offset away from its surface along targetN
@@ -38,7 +41,7 @@ static bool visible(const Accel &accel, const ShadingPoint &sp, const Point3f &t
     return !accel.occluded(Ray(o, d / dist, dist * (1.0f - 1e-5f)));
 }
 
-Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, PCG32 &rng, RayCounters &rays) {
+Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, PCG32 &rng, RayCounters &rays) {
     Color3f L = Color3f::Zero();
     const float scale = accel.sceneScale();
     if (emitters.hasArea()) {
@@ -50,10 +53,12 @@ Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingP
         if (dist2 > 0.0f && es.pdfArea > 0.0f) {
             const Vector3f wi = toLight / std::sqrt(dist2);
             const float cosLight = -es.n.dot(wi);
-            const Color3f f = cosLight > 0.0f ? bsdfCos(sp, wi) : Color3f::Zero();
+            const Color3f f = cosLight > 0.0f ? sp.bsdfCos(wi) : Color3f::Zero();
             if ((f > 0.0f).any()) {
+                const float pdfLight = areaToSolidAngle(es.pdfArea, dist2, cosLight);
+                const float w = mis ? powerHeuristic(pdfLight, sp.bsdfPdf(wi)) : 1.0f;
                 const Point3f target = offsetRayOrigin(es.p, es.n, scale);
-                if (visible(accel, sp, target, rays)) L += f * es.radiance * (cosLight / (dist2 * es.pdfArea));
+                if (visible(accel, sp, target, rays)) L += f * es.radiance * (w / pdfLight);
             }
         }
     }
@@ -61,7 +66,7 @@ Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingP
         const Vector3f toLight = pl.position - sp.hit.p;
         const float dist2 = toLight.squaredNorm();
         if (!(dist2 > 0.0f)) continue;
-        const Color3f f = bsdfCos(sp, toLight / std::sqrt(dist2));
+        const Color3f f = sp.bsdfCos(toLight / std::sqrt(dist2));
         if ((f > 0.0f).any() && visible(accel, sp, pl.position, rays)) L += f * pl.intensity / dist2;
     }
     return L;

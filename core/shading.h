@@ -21,6 +21,11 @@ struct ShadingPoint {
     Point3f spawnOrigin(const Vector3f &d, float sceneScale) const {
         return offsetRayOrigin(hit.p, d.dot(ng) >= 0.0f ? ng : Normal3f(-ng), sceneScale);
     }
+    /// f(wi, wo) cos(theta_i) for world direction wi; zero when wi leaves below
+    /// the geometric surface (no light through the surface via shading normals).
+    Color3f bsdfCos(const Vector3f &wi) const;
+    /// The BSDF's solid-angle density of sampling world direction wi.
+    float bsdfPdf(const Vector3f &wi) const;
 };
 
 /// Orients the hit's normals toward wo (the negated ray direction).
@@ -29,9 +34,19 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f
 /// Emitted radiance toward wo of an emitter hit (front side only), else zero.
 Color3f emitted(const ShadingPoint &sp);
 
+/// Power heuristic with beta = 2 (Veach 1997, eq. 9.13) for one sample of each strategy.
+inline float powerHeuristic(float pdfA, float pdfB) {
+    const float a = pdfA * pdfA, b = pdfB * pdfB;
+    return a + b > 0.0f ? a / (a + b) : 0.0f;
+}
+
+/// Solid-angle density of an area-emitter sample at distance^2 dist2 whose
+/// emitting normal makes cosine cosLight with the direction toward the shading point.
+inline float areaToSolidAngle(float pdfArea, float dist2, float cosLight) { return cosLight > 0.0f ? pdfArea * dist2 / cosLight : 0.0f; }
+
 /// Reflected direct light at a non-emitter point: one sample of an area
-/// emitter (chosen by area x luminance) plus every point light, each with a
-/// shadow ray. Uses only BSDF eval (no MIS).
-Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, PCG32 &rng, RayCounters &rays);
+/// emitter (chosen by area x luminance), weighted by the power heuristic
+/// against BSDF sampling when `mis`, plus every point light; a shadow ray each.
+Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, PCG32 &rng, RayCounters &rays);
 
 } // namespace trc

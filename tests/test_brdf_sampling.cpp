@@ -1,10 +1,11 @@
 // BRDF importance sampling: sample() agrees with pdf() (chi-square on a
-// cos(theta) x phi histogram), pdf integrates to the share of valid samples,
+// theta x phi histogram about the lobe axis), pdf integrates to the share of valid samples,
 // the weight is f cos / pdf, albedo stays <= 1, hard parameters stay finite.
 #include "brdf/diffuse.h"
 #include "brdf/ggx.h"
 #include "brdf/phong.h"
 #include "chi2.h"
+#include "core/frame.h"
 #include "core/rng.h"
 
 #include <catch2/catch.hpp>
@@ -37,51 +38,59 @@ Vector3f fromAngle(float thetaDeg) {
     return Vector3f(std::sin(t), 0.0f, std::cos(t));
 }
 
-constexpr int kThetaBins = 24, kPhiBins = 48;
+/// The histogram lives in a frame about the lobe's axis (the mirror direction
+/// of wo), with theta' bins on a log scale from 1e-4 to pi, so lobes of any
+/// width from exponent 1 to 1e4 fall across many bins.
+constexpr int kThetaBins = 40, kPhiBins = 16;
+constexpr double kThetaMin = 1e-4;
 
-int binOf(const Vector3f &w) {
-    const int i = std::min(kThetaBins - 1, int(w.z() * kThetaBins));
-    float phi = std::atan2(w.y(), w.x());
-    if (phi < 0.0f) phi += 2.0f * kPi;
-    const int j = std::min(kPhiBins - 1, int(phi / (2.0f * kPi) * kPhiBins));
-    return i * kPhiBins + j;
+double thetaEdge(int i) { return i == 0 ? 0.0 : kThetaMin * std::pow(M_PI / kThetaMin, double(i - 1) / (kThetaBins - 1)); }
+
+int binOf(const Frame &axis, const Vector3f &w) {
+    const Vector3f l = axis.toLocal(w);
+    const double theta = std::acos(std::clamp(double(l.z()), -1.0, 1.0));
+    int i = 0;
+    while (i + 1 < kThetaBins && theta >= thetaEdge(i + 1)) ++i;
+    double phi = std::atan2(l.y(), l.x());
+    if (phi < 0.0) phi += 2.0 * M_PI;
+    return i * kPhiBins + std::min(kPhiBins - 1, int(phi / (2.0 * M_PI) * kPhiBins));
 }
 
-/// 4x4-point Gauss-Legendre rule for pdf over the rectangle [mu0,mu1] x [phi0,phi1] in (cos theta, phi).
-double gauss4(const Bsdf &b, const Vector3f &wo, double mu0, double mu1, double phi0, double phi1) {
+/// 4x4-point Gauss-Legendre rule for pdf sin(theta') over [t0,t1] x [p0,p1] in the axis frame.
+double gauss4(const Bsdf &b, const Vector3f &wo, const Frame &axis, double t0, double t1, double p0, double p1) {
     static const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
     static const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
     double sum = 0.0;
     for (int i = 0; i < 4; ++i) {
-        const double mu = 0.5 * (mu0 + mu1) + 0.5 * (mu1 - mu0) * x[i], s = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+        const double t = 0.5 * (t0 + t1) + 0.5 * (t1 - t0) * x[i];
         for (int j = 0; j < 4; ++j) {
-            const double phi = 0.5 * (phi0 + phi1) + 0.5 * (phi1 - phi0) * x[j];
-            sum += w[i] * w[j] * b.pdf(Vector3f(float(s * std::cos(phi)), float(s * std::sin(phi)), float(mu)), wo);
+            const double p = 0.5 * (p0 + p1) + 0.5 * (p1 - p0) * x[j];
+            const Vector3f l(float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)), float(std::cos(t)));
+            sum += w[i] * w[j] * b.pdf(axis.toWorld(l), wo) * std::sin(t);
         }
     }
-    return sum * 0.25 * (mu1 - mu0) * (phi1 - phi0);
+    return sum * 0.25 * (t1 - t0) * (p1 - p0);
 }
 
 /// Adaptive cubature: split into quarters until the estimate is stable, so sharp lobes are resolved.
-double integrateRect(const Bsdf &b, const Vector3f &wo, double mu0, double mu1, double phi0, double phi1, double whole, int depth) {
-    const double mm = 0.5 * (mu0 + mu1), pm = 0.5 * (phi0 + phi1);
-    const double q[4] = {gauss4(b, wo, mu0, mm, phi0, pm), gauss4(b, wo, mm, mu1, phi0, pm), gauss4(b, wo, mu0, mm, pm, phi1),
-                         gauss4(b, wo, mm, mu1, pm, phi1)};
+double integrateRect(const Bsdf &b, const Vector3f &wo, const Frame &axis, double t0, double t1, double p0, double p1, double whole, int depth) {
+    const double tm = 0.5 * (t0 + t1), pm = 0.5 * (p0 + p1);
+    const double q[4] = {gauss4(b, wo, axis, t0, tm, p0, pm), gauss4(b, wo, axis, tm, t1, p0, pm), gauss4(b, wo, axis, t0, tm, pm, p1),
+                         gauss4(b, wo, axis, tm, t1, pm, p1)};
     const double parts = q[0] + q[1] + q[2] + q[3];
-    if (depth >= 12 || std::abs(parts - whole) < 1e-9) return parts;
-    return integrateRect(b, wo, mu0, mm, phi0, pm, q[0], depth + 1) + integrateRect(b, wo, mm, mu1, phi0, pm, q[1], depth + 1) +
-           integrateRect(b, wo, mu0, mm, pm, phi1, q[2], depth + 1) + integrateRect(b, wo, mm, mu1, pm, phi1, q[3], depth + 1);
+    if (depth >= 10 || std::abs(parts - whole) < 1e-9) return parts;
+    return integrateRect(b, wo, axis, t0, tm, p0, pm, q[0], depth + 1) + integrateRect(b, wo, axis, tm, t1, p0, pm, q[1], depth + 1) +
+           integrateRect(b, wo, axis, t0, tm, pm, p1, q[2], depth + 1) + integrateRect(b, wo, axis, tm, t1, pm, p1, q[3], depth + 1);
 }
 
-/// Integral of pdf over each (cos theta, phi) histogram bin.
-std::vector<double> integratePdf(const Bsdf &b, const Vector3f &wo) {
+/// Integral of pdf over each histogram bin.
+std::vector<double> integratePdf(const Bsdf &b, const Vector3f &wo, const Frame &axis) {
     std::vector<double> out(kThetaBins * kPhiBins, 0.0);
-    const double dmu = 1.0 / kThetaBins, dphi = 2.0 * M_PI / kPhiBins;
+    const double dphi = 2.0 * M_PI / kPhiBins;
     for (int i = 0; i < kThetaBins; ++i)
         for (int j = 0; j < kPhiBins; ++j) {
-            const double mu0 = i * dmu, phi0 = j * dphi;
-            out[size_t(i * kPhiBins + j)] =
-                integrateRect(b, wo, mu0, mu0 + dmu, phi0, phi0 + dphi, gauss4(b, wo, mu0, mu0 + dmu, phi0, phi0 + dphi), 0);
+            const double t0 = thetaEdge(i), t1 = i + 1 < kThetaBins ? thetaEdge(i + 1) : M_PI, p0 = j * dphi;
+            out[size_t(i * kPhiBins + j)] = integrateRect(b, wo, axis, t0, t1, p0, p0 + dphi, gauss4(b, wo, axis, t0, t1, p0, p0 + dphi), 0);
         }
     return out;
 }
@@ -89,12 +98,13 @@ std::vector<double> integratePdf(const Bsdf &b, const Vector3f &wo) {
 } // namespace
 
 TEST_CASE("BRDF sample() agrees with pdf() by a chi-square test", "[brdf][sampling]") {
-    const int n = 200000;
+    const int n = 400000;
     int tests = 0;
     for (const Case &c : cases())
         for (float theta : {0.0f, 35.0f, 70.0f, 87.0f}) {
             ++tests;
             const Vector3f wo = fromAngle(theta);
+            const Frame axis(Vector3f(-wo.x(), -wo.y(), wo.z()));
             PCG32 rng(uint64_t(theta * 10), 3);
             std::vector<double> observed(kThetaBins * kPhiBins, 0.0);
             int valid = 0;
@@ -102,14 +112,14 @@ TEST_CASE("BRDF sample() agrees with pdf() by a chi-square test", "[brdf][sampli
                 const BsdfSample s = c.bsdf->sample(wo, Point2f(rng.nextFloat(), rng.nextFloat()), rng.nextFloat());
                 if (!s.valid()) continue;
                 ++valid;
-                observed[size_t(binOf(s.wi))] += 1.0;
+                observed[size_t(binOf(axis, s.wi))] += 1.0;
                 // The weight is f cos / pdf, with pdf() as the density.
                 const float pdf = c.bsdf->pdf(s.wi, wo);
                 REQUIRE(s.pdf == Approx(pdf).epsilon(1e-4));
                 const Color3f expect = c.bsdf->eval(s.wi, wo) * s.wi.z() / pdf;
                 REQUIRE(s.weight.x() == Approx(expect.x()).epsilon(1e-4));
             }
-            std::vector<double> expected = integratePdf(*c.bsdf, wo);
+            std::vector<double> expected = integratePdf(*c.bsdf, wo, axis);
             double total = 0.0;
             for (double &e : expected) {
                 total += e;

@@ -10,5 +10,8 @@ namespace trc {
 int renderCommand(const std::vector<std::string> &args);
 int infoCommand(const std::vector<std::string> &args);
 int diffCommand(const std::vector<std::string> &args);
+int benchCommand(const std::vector<std::string> &args);
+/// `trc bench pt`.
+int benchPt(const std::vector<std::string> &args);
 
 } // namespace trc

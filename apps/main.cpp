@@ -20,6 +20,7 @@ const char *kUsage =
     "  render SCENE.json   render frames to EXR + PNG, with stats.json\n"
     "  info SCENE.json     describe a scene and the effects it calls for\n"
     "  diff A.exr B.exr    error of A against the reference B\n"
+    "  bench WHAT          benchmarks (pt: traced rays/s against raw Embree)\n"
     "\n"
     "`trc COMMAND --help` lists every option of a command with its default.\n";
 
@@ -28,7 +29,7 @@ const char *kUsage =
 int main(int argc, char **argv) {
     using Command = int (*)(const std::vector<std::string> &);
     const std::map<std::string, Command> commands = {
-        {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"diff", trc::diffCommand}};
+        {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"diff", trc::diffCommand}, {"bench", trc::benchCommand}};
     if (argc < 2) {
         std::cerr << kUsage;
         return 2;
@@ -44,7 +45,7 @@ int main(int argc, char **argv) {
     }
     auto it = commands.find(name);
     if (it == commands.end()) {
-        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff; see trc --help)\n";
+        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff, bench; see trc --help)\n";
         return 2;
     }
     try {

@@ -26,6 +26,11 @@ public:
     virtual BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const = 0;
     /// Solid-angle density with which sample() returns wi for wo.
     virtual float pdf(const Vector3f &wi, const Vector3f &wo) const = 0;
+    /// eval() and pdf() together (BSDFs override it to share their work).
+    virtual Color3f evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const {
+        pdfOut = pdf(wi, wo);
+        return eval(wi, wo);
+    }
     /// True when the reflection depends on the view direction (a specular lobe).
     virtual bool isGlossy() const = 0;
 };
@@ -45,8 +50,8 @@ inline BsdfSample finishSample(const Bsdf &bsdf, const Vector3f &wi, const Vecto
     BsdfSample s;
     if (!bothAbove(wi, wo)) return s;
     s.wi = wi;
-    s.pdf = bsdf.pdf(wi, wo);
-    if (s.pdf > 0.0f) s.weight = bsdf.eval(wi, wo) * (wi.z() / s.pdf);
+    const Color3f f = bsdf.evalPdf(wi, wo, s.pdf);
+    if (s.pdf > 0.0f) s.weight = f * (wi.z() / s.pdf);
     return s;
 }
 

@@ -21,10 +21,19 @@ float GGX::smithG1(const Vector3f &v) const {
 }
 
 Color3f GGX::eval(const Vector3f &wi, const Vector3f &wo) const {
+    float unused;
+    return evalPdf(wi, wo, unused);
+}
+
+Color3f GGX::evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const {
+    pdfOut = 0.0f;
     if (!bothAbove(wi, wo)) return Color3f::Zero();
     const Vector3f h = (wi + wo).normalized();
-    const float spec = distribution(h) * smithG1(wi) * smithG1(wo) / (4.0f * wi.z() * wo.z());
-    return diffuse_ * kInvPi + specular_ * spec;
+    const float d = distribution(h), g1o = smithG1(wo);
+    // Visible-normal density D_wo(h) = G1(wo) max(0, wo.h) D(h) / cos(theta_o) (Heitz 2018, eq. 2),
+    // times the reflection Jacobian 1 / (4 wo.h).
+    pdfOut = (1.0f - pSpecular_) * wi.z() * kInvPi + pSpecular_ * g1o * d / (4.0f * wo.z());
+    return diffuse_ * kInvPi + specular_ * (d * smithG1(wi) * g1o / (4.0f * wi.z() * wo.z()));
 }
 
 Vector3f GGX::sampleVisibleNormal(const Vector3f &wo, const Point2f &u) const {
@@ -48,12 +57,9 @@ BsdfSample GGX::sample(const Vector3f &wo, const Point2f &u, float uLobe) const 
 }
 
 float GGX::pdf(const Vector3f &wi, const Vector3f &wo) const {
-    if (!bothAbove(wi, wo)) return 0.0f;
-    const Vector3f h = (wi + wo).normalized();
-    // Visible-normal density D_wo(h) = G1(wo) max(0, wo.h) D(h) / cos(theta_o) (Heitz 2018, eq. 2),
-    // times the reflection Jacobian 1 / (4 wo.h).
-    const float spec = smithG1(wo) * distribution(h) / (4.0f * wo.z());
-    return (1.0f - pSpecular_) * squareToCosineHemispherePdf(wi) + pSpecular_ * spec;
+    float p;
+    evalPdf(wi, wo, p);
+    return p;
 }
 
 } // namespace trc

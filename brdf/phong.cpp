@@ -11,10 +11,18 @@ static Vector3f mirror(const Vector3f &wo) { return Vector3f(-wo.x(), -wo.y(), w
 static float cosPower(float c, float e) { return c > 0.0f ? std::exp(e * std::log(c)) : 0.0f; }
 
 Color3f Phong::eval(const Vector3f &wi, const Vector3f &wo) const {
+    float unused;
+    return evalPdf(wi, wo, unused);
+}
+
+Color3f Phong::evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const {
+    pdfOut = 0.0f;
     if (!bothAbove(wi, wo)) return Color3f::Zero();
+    const float c = cosPower(wi.dot(mirror(wo)), exponent_) * (0.5f * kInvPi);
+    // Sampling density: cos(theta)/pi mixed with (e+1)/(2 pi) cos^e(alpha).
+    pdfOut = (1.0f - pSpecular_) * wi.z() * kInvPi + pSpecular_ * (exponent_ + 1.0f) * c;
     // Lafortune & Willems 1994, normalized modified Phong: (e+2)/(2 pi) cos^e(alpha).
-    const float lobe = (exponent_ + 2.0f) * (0.5f * kInvPi) * cosPower(wi.dot(mirror(wo)), exponent_);
-    return diffuse_ * kInvPi + specular_ * lobe;
+    return diffuse_ * kInvPi + specular_ * ((exponent_ + 2.0f) * c);
 }
 
 BsdfSample Phong::sample(const Vector3f &wo, const Point2f &u, float uLobe) const {
@@ -28,9 +36,9 @@ BsdfSample Phong::sample(const Vector3f &wo, const Point2f &u, float uLobe) cons
 }
 
 float Phong::pdf(const Vector3f &wi, const Vector3f &wo) const {
-    if (!bothAbove(wi, wo)) return 0.0f;
-    const float spec = (exponent_ + 1.0f) * (0.5f * kInvPi) * cosPower(wi.dot(mirror(wo)), exponent_);
-    return (1.0f - pSpecular_) * squareToCosineHemispherePdf(wi) + pSpecular_ * spec;
+    float p;
+    evalPdf(wi, wo, p);
+    return p;
 }
 
 } // namespace trc

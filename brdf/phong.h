@@ -22,6 +22,7 @@ public:
     Color3f eval(const Vector3f &wi, const Vector3f &wo) const override;
     BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const override;
     float pdf(const Vector3f &wi, const Vector3f &wo) const override;
+    Color3f evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const override;
     bool isGlossy() const override { return (specular_ > 0.0f).any(); }
     float exponent() const { return exponent_; }
 

@@ -59,6 +59,7 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
     }
     transforms_.resize(scene.objects.size());
     inverses_.resize(scene.objects.size());
+    placements_.resize(scene.objects.size());
     setFrame(0.0f);
 }
 
@@ -75,6 +76,9 @@ void Accel::setFrame(float t) {
     for (size_t i = 0; i < instances_.size(); ++i) {
         transforms_[i] = scene_.objects[i].track.eval(t);
         inverses_[i] = transforms_[i].inverse();
+        placements_[i].rotation = transforms_[i].rotation.toRotationMatrix();
+        placements_[i].linear = placements_[i].rotation * transforms_[i].scale;
+        placements_[i].translate = transforms_[i].translate;
         float m[12];
         transforms_[i].toRowMajor3x4(m);
         rtcSetGeometryTransform(instances_[i], 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
@@ -83,6 +87,8 @@ void Accel::setFrame(float t) {
     rtcCommitScene(top_);
     RTCBounds b;
     rtcGetSceneBounds(top_, &b);
+    bounds_ = instances_.empty() ? Eigen::AlignedBox3f(Point3f::Zero(), Point3f::Zero())
+                                 : Eigen::AlignedBox3f(Point3f(b.lower_x, b.lower_y, b.lower_z), Point3f(b.upper_x, b.upper_y, b.upper_z));
     float scale = std::numeric_limits<float>::min() * 1e6f;
     if (!instances_.empty())
         for (float c : {b.lower_x, b.lower_y, b.lower_z, b.upper_x, b.upper_y, b.upper_z})
@@ -119,6 +125,15 @@ bool Accel::intersect(const Ray &ray, Hit &hit) const {
     return true;
 }
 
+bool Accel::intersectDistance(const Ray &ray, float &t) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh = toEmbree(ray);
+    rtcIntersect1(top_, &ctx, &rh);
+    t = rh.ray.tfar;
+    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+}
+
 bool Accel::occluded(const Ray &ray) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -130,7 +145,7 @@ bool Accel::occluded(const Ray &ray) const {
 void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     const uint32_t oi = rh.hit.instID[0];
     const Object &obj = scene_.objects[oi];
-    const Similarity &xf = transforms_[oi];
+    const Placement &pl = placements_[oi];
     hit.t = rh.ray.tfar;
     hit.object = oi;
     hit.prim = rh.hit.primID;
@@ -140,21 +155,21 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
         Vector3f n = local - obj.sphere.center;
         const float len = n.norm();
         n = len > 0.0f ? Vector3f(n / len) : Vector3f::UnitZ();
-        hit.p = xf.point(obj.sphere.center + obj.sphere.radius * n);
-        hit.ng = hit.ns = xf.normal(n);
+        hit.p = pl.point(obj.sphere.center + obj.sphere.radius * n);
+        hit.ng = hit.ns = pl.rotation * n;
         return;
     }
     const TriangleMesh &m = obj.mesh;
     const Eigen::Vector3i &tri = m.triangles[hit.prim];
     const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
     const Point3f &p0 = m.positions[tri[0]], &p1 = m.positions[tri[1]], &p2 = m.positions[tri[2]];
-    hit.p = xf.point(w * p0 + u * p1 + v * p2);
-    hit.ng = xf.normal((p1 - p0).cross(p2 - p0).normalized());
+    hit.p = pl.point(w * p0 + u * p1 + v * p2);
+    hit.ng = (pl.rotation * (p1 - p0).cross(p2 - p0)).normalized();
     hit.ns = hit.ng;
     if (!m.normals.empty()) {
         const Vector3f n = w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]];
         const float len = n.norm();
-        if (len > 1e-6f && std::isfinite(len)) hit.ns = xf.normal(n / len);
+        if (len > 1e-6f && std::isfinite(len)) hit.ns = pl.rotation * (n / len);
     }
 }
 

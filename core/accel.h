@@ -34,13 +34,26 @@ public:
 
     /// Closest hit in (ray.tmin, ray.tmax).
     bool intersect(const Ray &ray, Hit &hit) const;
+    /// Closest hit distance only (no hit record): Embree's raw rtcIntersect1, for benchmarks.
+    bool intersectDistance(const Ray &ray, float &t) const;
     /// Any hit in (ray.tmin, ray.tmax).
     bool occluded(const Ray &ray) const;
 
     const Similarity &transform(size_t object) const { return transforms_[object]; }
+
+    /// An object's placement at this frame as matrices, for the per-hit transforms.
+    struct Placement {
+        Matrix3f linear = Matrix3f::Identity();   ///< rotation * scale
+        Matrix3f rotation = Matrix3f::Identity(); ///< for normals
+        Vector3f translate = Vector3f::Zero();
+        Point3f point(const Point3f &p) const { return linear * p + translate; }
+    };
+    const Placement &placement(size_t object) const { return placements_[object]; }
     /// The largest coordinate magnitude of the scene at this frame (>= a tiny
     /// positive value), the unit of offsetRayOrigin.
     float sceneScale() const { return sceneScale_; }
+    /// World-space bounding box of the scene at this frame.
+    const Eigen::AlignedBox3f &bounds() const { return bounds_; }
     const Scene &scene() const { return scene_; }
 
 private:
@@ -52,7 +65,9 @@ private:
     std::vector<RTCScene> prototypes_;
     std::vector<RTCGeometry> instances_;
     std::vector<Similarity> transforms_, inverses_;
+    std::vector<Placement> placements_;
     float frame_ = -1.0f, sceneScale_ = 1.0f;
+    Eigen::AlignedBox3f bounds_;
 };
 
 } // namespace trc

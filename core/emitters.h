@@ -34,15 +34,20 @@ public:
     const std::vector<PointLightState> &pointLights() const { return points_; }
 
 private:
+    /// One emitting primitive placed at this frame: a triangle (p0, e1, e2) or
+    /// a sphere (p0 = centre, radius).
     struct Prim {
         uint32_t object, prim;
-        float area;
+        bool sphere;
+        Point3f p0;
+        Vector3f e1, e2;
+        Normal3f n; ///< triangle normal
+        float radius, area;
         Color3f radiance;
     };
-    const Accel &accel_;
     std::vector<Prim> prims_;
     std::vector<float> cdf_; ///< normalized, cdf_.back() == 1
-    std::vector<std::pair<uint64_t, float>> selectPdf_; ///< (object<<32|prim) -> selection probability, sorted
+    std::vector<std::pair<uint64_t, float>> pdfArea_; ///< (object<<32|prim) -> area density of choosing it, sorted
     std::vector<PointLightState> points_;
 };
 

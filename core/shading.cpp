@@ -18,15 +18,16 @@ Color3f emitted(const ShadingPoint &sp) {
     return sp.hit.ng.dot(sp.wo) > 0.0f ? sp.material->radiance : Color3f::Zero();
 }
 
-Color3f ShadingPoint::bsdfCos(const Vector3f &wi) const {
+Color3f ShadingPoint::bsdfCosPdf(const Vector3f &wi, float &pdf) const {
+    pdf = 0.0f;
     if (wi.dot(ng) <= 0.0f) return Color3f::Zero();
-    const Vector3f wiL = frame.toLocal(wi), woL = frame.toLocal(wo);
-    return material->bsdf->eval(wiL, woL) * std::max(0.0f, wiL.z());
+    const Vector3f wiL = frame.toLocal(wi);
+    return material->bsdf->evalPdf(wiL, frame.toLocal(wo), pdf) * std::max(0.0f, wiL.z());
 }
 
-float ShadingPoint::bsdfPdf(const Vector3f &wi) const {
-    if (wi.dot(ng) <= 0.0f) return 0.0f;
-    return material->bsdf->pdf(frame.toLocal(wi), frame.toLocal(wo));
+Color3f ShadingPoint::bsdfCos(const Vector3f &wi) const {
+    float unused;
+    return bsdfCosPdf(wi, unused);
 }
 
 /// Radiance arriving from target (offset away from its surface along targetN
@@ -53,10 +54,11 @@ Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingP
         if (dist2 > 0.0f && es.pdfArea > 0.0f) {
             const Vector3f wi = toLight / std::sqrt(dist2);
             const float cosLight = -es.n.dot(wi);
-            const Color3f f = cosLight > 0.0f ? sp.bsdfCos(wi) : Color3f::Zero();
+            float pdfBsdf = 0.0f;
+            const Color3f f = cosLight > 0.0f ? sp.bsdfCosPdf(wi, pdfBsdf) : Color3f::Zero();
             if ((f > 0.0f).any()) {
                 const float pdfLight = areaToSolidAngle(es.pdfArea, dist2, cosLight);
-                const float w = mis ? powerHeuristic(pdfLight, sp.bsdfPdf(wi)) : 1.0f;
+                const float w = mis ? powerHeuristic(pdfLight, pdfBsdf) : 1.0f;
                 const Point3f target = offsetRayOrigin(es.p, es.n, scale);
                 if (visible(accel, sp, target, rays)) L += f * es.radiance * (w / pdfLight);
             }

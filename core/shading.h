@@ -24,8 +24,8 @@ struct ShadingPoint {
     /// f(wi, wo) cos(theta_i) for world direction wi; zero when wi leaves below
     /// the geometric surface (no light through the surface via shading normals).
     Color3f bsdfCos(const Vector3f &wi) const;
-    /// The BSDF's solid-angle density of sampling world direction wi.
-    float bsdfPdf(const Vector3f &wi) const;
+    /// The same, with the BSDF's solid-angle density of sampling wi.
+    Color3f bsdfCosPdf(const Vector3f &wi, float &pdf) const;
 };
 
 /// Orients the hit's normals toward wo (the negated ray direction).

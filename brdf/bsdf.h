@@ -33,6 +33,8 @@ public:
     }
     /// True when the reflection depends on the view direction (a specular lobe).
     virtual bool isGlossy() const = 0;
+    /// Albedo of the Lambertian term (f contains diffuseReflectance / pi).
+    virtual Color3f diffuseReflectance() const = 0;
 };
 
 /// True when both directions are strictly above the local surface.

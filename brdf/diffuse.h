@@ -15,6 +15,7 @@ public:
     Color3f eval(const Vector3f &wi, const Vector3f &wo) const override;
     BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const override;
     float pdf(const Vector3f &wi, const Vector3f &wo) const override;
+    Color3f diffuseReflectance() const override { return albedo_; }
     bool isGlossy() const override { return false; }
     const Color3f &albedo() const { return albedo_; }
 

@@ -23,6 +23,7 @@ public:
     BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const override;
     float pdf(const Vector3f &wi, const Vector3f &wo) const override;
     Color3f evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const override;
+    Color3f diffuseReflectance() const override { return diffuse_; }
     bool isGlossy() const override { return (specular_ > 0.0f).any(); }
     float exponent() const { return exponent_; }
 

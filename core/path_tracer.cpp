@@ -4,16 +4,21 @@ namespace trc {
 
 Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, PCG32 &rng,
                   RayCounters &rays) {
-    const Scene &scene = accel.scene();
-    Color3f L = Color3f::Zero(), throughput = Color3f::Ones();
     ++rays.camera;
     Hit hit;
-    if (!accel.intersect(ray, hit)) return L;
+    if (!accel.intersect(ray, hit)) return Color3f::Zero();
+    return radianceFromHit(accel, emitters, settings, ray, hit, true, rng, rays);
+}
+
+Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
+                        PCG32 &rng, RayCounters &rays) {
+    const Scene &scene = accel.scene();
+    Color3f L = Color3f::Zero(), throughput = Color3f::Ones();
     for (int depth = 0;; ++depth) {
         const ShadingPoint sp = makeShadingPoint(scene, hit, -ray.d);
         if (sp.material->isEmitter()) {
-            // Only the camera ray counts emission in full; later vertices add it below, MIS-weighted.
-            if (depth == 0) L += emitted(sp);
+            // Only the first hit counts emission in full; later vertices add it below, MIS-weighted.
+            if (depth == 0 && countEmission) L += emitted(sp);
             break;
         }
         L += throughput * directLight(accel, emitters, sp, settings.mis, rng, rays);

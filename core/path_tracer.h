@@ -16,6 +16,12 @@ struct PathTracerSettings {
     bool mis = true;
 };
 
+/// Radiance leaving a first hit toward -ray.d, by path tracing from it.
+/// countEmission: add the hit's own emission (camera rays) or not (gather rays
+/// of the caches, whose direct light is computed per pixel).
+Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
+                        PCG32 &rng, RayCounters &rays);
+
 /// Radiance along a camera ray. Emitters seen directly contribute their
 /// radiance; every later vertex gets direct light by next-event estimation
 /// (MIS-weighted against the BSDF sample that continues the path) and goes on

@@ -1,4 +1,9 @@
 # radiance: what a scene needs cached (effects), and later SH, records, caches, temporal.
+# trc_sh (SH basis, projection, rotation) depends on Eigen only, so brdf/ can use it too.
+add_library(trc_sh STATIC gauss_legendre.cpp sh_projection.cpp sh_rotation.cpp)
+target_include_directories(trc_sh PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(trc_sh PUBLIC Eigen3::Eigen)
+
 add_library(trc_radiance STATIC effects.cpp)
 target_include_directories(trc_radiance PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(trc_radiance PUBLIC trc_core)
+target_link_libraries(trc_radiance PUBLIC trc_core trc_sh)

@@ -30,3 +30,23 @@ inline Eigen::Matrix3d randomRotation(PCG32 &rng) {
 }
 
 } // namespace trc::test
+
+namespace trc::test {
+
+/// I_l(k) = integral_0^1 x^k P_l(x) dx (k > -1), by I_l = I_{l-2} (k - l + 2) / (k + l + 1),
+/// I_0 = 1 / (k + 1), I_1 = 1 / (k + 2) (from the Gamma-function closed form).
+inline double legendreHalfMoment(int l, double k) {
+    double a = 1.0 / (k + 1.0), b = 1.0 / (k + 2.0);
+    if (l == 0) return a;
+    for (int j = 2; j <= l; ++j) {
+        const double c = a * (k - j + 2.0) / (k + j + 1.0);
+        a = b;
+        b = c;
+    }
+    return b;
+}
+
+/// SH coefficient (l, 0) of max(0, cos theta)^k: 2 pi sqrt((2l+1)/(4 pi)) I_l(k).
+inline double zonalCosPower(int l, double k) { return 2.0 * M_PI * std::sqrt((2.0 * l + 1.0) / (4.0 * M_PI)) * legendreHalfMoment(l, k); }
+
+} // namespace trc::test

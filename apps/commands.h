@@ -10,5 +10,7 @@ namespace trc {
 int renderCommand(const std::vector<std::string> &args);
 int infoCommand(const std::vector<std::string> &args);
 int diffCommand(const std::vector<std::string> &args);
+int shTableCommand(const std::vector<std::string> &args);
+int benchCommand(const std::vector<std::string> &args);
 
 } // namespace trc

@@ -1,4 +1,4 @@
-// trc: the one executable. `trc render`, `trc info`, `trc diff`.
+// trc: the one executable. `trc render`, `trc info`, `trc diff`, `trc sh-table`, `trc bench`.
 // Exit status: 0 success, 2 bad input or usage, 1 internal error.
 #include "apps/commands.h"
 
@@ -20,6 +20,8 @@ const char *kUsage =
     "  render SCENE.json   render frames to EXR + PNG, with stats.json\n"
     "  info SCENE.json     describe a scene and the effects it calls for\n"
     "  diff A.exr B.exr    error of A against the reference B\n"
+    "  sh-table            Phong exponent and GGX alpha each SH order represents, and its rotation cost\n"
+    "  bench NAME          micro-benchmarks (bench sh: SH rotation and evaluation)\n"
     "\n"
     "`trc COMMAND --help` lists every option of a command with its default.\n";
 
@@ -28,7 +30,8 @@ const char *kUsage =
 int main(int argc, char **argv) {
     using Command = int (*)(const std::vector<std::string> &);
     const std::map<std::string, Command> commands = {
-        {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"diff", trc::diffCommand}};
+        {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"diff", trc::diffCommand},
+        {"sh-table", trc::shTableCommand}, {"bench", trc::benchCommand}};
     if (argc < 2) {
         std::cerr << kUsage;
         return 2;
@@ -44,7 +47,7 @@ int main(int argc, char **argv) {
     }
     auto it = commands.find(name);
     if (it == commands.end()) {
-        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff; see trc --help)\n";
+        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff, sh-table, bench; see trc --help)\n";
         return 2;
     }
     try {

@@ -1,24 +1,36 @@
-// `trc bench WHAT`: benchmarks, one entry per subject in an explicit table.
+// `trc bench NAME`: benchmarks, one entry per NAME in the table below.
 #include "apps/commands.h"
 
 #include "core/error.h"
 
 #include <iostream>
-#include <map>
 
 namespace trc {
 
+namespace {
+
+/// The benchmarks, by name (`trc bench NAME`); the first is listed first in the usage.
+using BenchFn = int (*)(const std::vector<std::string> &);
+const std::vector<std::pair<std::string, BenchFn>> &benchTable() {
+    static const std::vector<std::pair<std::string, BenchFn>> table = {
+        {"sh", benchSh}, // SH rotation and basis evaluation
+        {"pt", benchPt}, // pt rays/s against raw Embree
+    };
+    return table;
+}
+
+} // namespace
+
 int benchCommand(const std::vector<std::string> &args) {
-    using Bench = int (*)(const std::vector<std::string> &);
-    static const std::map<std::string, Bench> table = {{"pt", benchPt}};
-    const std::string names = "pt";
+    std::string names;
+    for (const auto &entry : benchTable()) names += (names.empty() ? "" : ", ") + entry.first;
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-        std::cout << "usage: trc bench WHAT [options]\n\nbenchmarks: " << names << "\n`trc bench WHAT --help` lists its options.\n";
+        (args.empty() ? std::cerr : std::cout) << "usage: trc bench NAME [options]\n\nbenchmarks: " << names << "\n`trc bench NAME --help` lists its options.\n";
         return args.empty() ? 2 : 0;
     }
-    auto it = table.find(args[0]);
-    if (it == table.end()) throw InputError("trc bench: unknown benchmark '" + args[0] + "' (known: " + names + ")");
-    return it->second(std::vector<std::string>(args.begin() + 1, args.end()));
+    for (const auto &entry : benchTable())
+        if (entry.first == args[0]) return entry.second(std::vector<std::string>(args.begin() + 1, args.end()));
+    throw InputError("trc bench: unknown benchmark '" + args[0] + "' (benchmarks: " + names + ")");
 }
 
 } // namespace trc

@@ -10,8 +10,9 @@ namespace trc {
 int renderCommand(const std::vector<std::string> &args);
 int infoCommand(const std::vector<std::string> &args);
 int diffCommand(const std::vector<std::string> &args);
+int shTableCommand(const std::vector<std::string> &args);
 int benchCommand(const std::vector<std::string> &args);
-/// `trc bench pt`.
+int benchSh(const std::vector<std::string> &args);
 int benchPt(const std::vector<std::string> &args);
 
 } // namespace trc

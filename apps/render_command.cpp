@@ -27,10 +27,41 @@ static void makeOutputDir(const std::string &dir) {
     if (ec || !std::filesystem::is_directory(dir)) throw InputError("trc render: --out: cannot create directory " + dir + (ec ? " (" + ec.message() + ")" : ""));
 }
 
-static void refuseUnimplementedMode(const std::string &mode) {
-    if (mode == "pt") return;
-    throw InputError("trc render: --mode " + mode +
-                     ": not available in this build yet (the irradiance and radiance caches land in later versions); use --mode pt");
+/// The mode that runs: `auto` takes radiance where the scene has glossy materials, else diffuse.
+static std::string effectiveMode(const std::string &mode, const Effects &effects) {
+    const std::string m = mode == "auto" ? (effects.glossy() ? "radiance" : "diffuse") : mode;
+    if (m == "radiance")
+        throw InputError("trc render: --mode " + mode + (mode == "auto" ? " (the scene has glossy materials, so radiance)" : "") +
+                         ": radiance mode is not available in this build yet; use --mode diffuse (glossy indirect light missing) or --mode pt");
+    return m;
+}
+
+/// Red dots at the records' image positions over a copy of the image.
+static Image drawRecords(const Image &image, const Camera &camera, const std::vector<IrradianceRecord> &records) {
+    Image out = image;
+    for (const IrradianceRecord &r : records) {
+        float px, py;
+        if (!camera.project(r.p, px, py)) continue;
+        const int x = int(px), y = int(py);
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+                if (x + dx >= 0 && x + dx < out.width && y + dy >= 0 && y + dy < out.height) out.at(x + dx, y + dy) = Color3f(1.0f, 0.0f, 0.0f);
+    }
+    return out;
+}
+
+/// The stats.json fields a cache mode adds to a frame.
+static nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
+    return {{"records_created", s.recordsCreated},
+            {"records_alive", s.recordsCreated},
+            {"records_gathered", s.candidatesComputed},
+            {"lookups", s.lookups},
+            {"mean_records_per_lookup", s.lookups ? double(s.recordsPerLookupSum) / double(s.lookups) : 0.0},
+            {"lookup_fallbacks", s.fallbacks},
+            {"pixels_needing_record", s.pixels ? double(s.recordsCreated) / double(s.pixels) : 0.0},
+            {"seconds_records", s.secondsRecords},
+            {"seconds_shading", s.secondsShading},
+            {"record_rays", {{"camera", s.recordRays.camera}, {"shadow", s.recordRays.shadow}, {"indirect", s.recordRays.indirect}}}};
 }
 
 int renderCommand(const std::vector<std::string> &argv) {
@@ -38,7 +69,8 @@ int renderCommand(const std::vector<std::string> &argv) {
     if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
     const Scene scene = loadScene(args.positionals[0]);
     const RenderJob job = resolveRenderJob(scene, args);
-    refuseUnimplementedMode(job.mode);
+    const Effects effects = analyzeEffects(scene);
+    const std::string mode = effectiveMode(job.mode, effects);
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
 
     const RenderThreads threads(job.threads);
@@ -48,7 +80,8 @@ int renderCommand(const std::vector<std::string> &argv) {
     nlohmann::json stats = {{"trc_version", TRC_VERSION},
                             {"scene", scene.path},
                             {"settings", job.toJson(threads.count())},
-                            {"effects", analyzeEffects(scene).toJson()},
+                            {"mode", mode},
+                            {"effects", effects.toJson()},
                             {"frames", nlohmann::json::array()}};
     const auto start = std::chrono::steady_clock::now();
     const int count = job.lastFrame - job.firstFrame + 1;
@@ -59,14 +92,19 @@ int renderCommand(const std::vector<std::string> &argv) {
         std::string label = "frame " + std::to_string(f) + " (" + std::to_string(index + 1) + "/" + std::to_string(count) + ")";
         if (index > 0) label += ", sequence ETA " + std::to_string(int(elapsed / index * (count - index) + 0.5)) + "s";
         ProgressReporter progress(uint64_t(tiles), label, job.quiet);
-        const FrameResult result = renderFrame(accel, f, job.render, &progress);
+        CacheFrameStats cacheStats;
+        std::vector<IrradianceRecord> records;
+        const FrameResult result = mode == "diffuse" ? renderDiffuseFrame(accel, f, job.render, job.diffuse, &progress, cacheStats, &records)
+                                                     : renderFrame(accel, f, job.render, &progress);
         progress.done();
+        if (!job.debugRecords.empty() && f == job.lastFrame) writePng(drawRecords(result.image, frameCamera(scene, f, job.render), records), job.debugRecords, job.exposure);
         writeExr(result.image, frameName(job.outDir, f, "exr"));
         writePng(result.image, frameName(job.outDir, f, "png"), job.exposure);
         stats["frames"].push_back({{"frame", f},
                                    {"seconds", progress.elapsedSeconds()},
                                    {"rays", {{"camera", result.rays.camera}, {"shadow", result.rays.shadow}, {"indirect", result.rays.indirect}}},
                                    {"invalid_samples", result.invalidSamples}});
+        if (mode == "diffuse") stats["frames"].back().update(cacheFrameJson(cacheStats));
         stats["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         stats["peak_rss_mb"] = peakRssMb();
         writeTextAtomically((std::filesystem::path(job.outDir) / "stats.json").string(), stats.dump(2) + "\n");

@@ -13,11 +13,17 @@ const CommandSpec &renderCommandSpec() {
         "command line come from the scene's \"render\" block, then from the defaults below.",
         {
             {"out", "DIR", "out/<scene name>", "output directory"},
-            {"mode", "MODE", "pt", "pt | diffuse | radiance | auto (this build implements pt)"},
+            {"mode", "MODE", "pt", "pt | diffuse | radiance | auto (auto: diffuse without glossy materials; radiance is not in this build)"},
             {"spp", "N", "16", "samples per pixel (stratified, box filter)"},
             {"bounces", "B", "3", "indirect bounces; 0 = direct light only (Mitsuba max_depth = B + 2)"},
             {"mis", "on|off", "on", "pt: combine light and BSDF sampling by the power heuristic, or light sampling only"},
             {"rr-depth", "N", "5", "pt: Russian roulette from bounce N on"},
+            {"accuracy", "A", "0.5", "diffuse: irradiance cache accuracy a (smaller = more records); kappa = 1/a"},
+            {"hemisphere", "M", "12", "diffuse: gather strata M x round(pi M) per record"},
+            {"min-spacing", "F", "3", "diffuse: smallest record radius, in pixel footprints"},
+            {"max-spacing", "F", "20", "diffuse: largest record radius, in pixel footprints"},
+            {"weight", "kappa|ward", "kappa", "diffuse: Tabellion-Lamorlette kappa-max weight or Ward's 1988 weight"},
+            {"debug-records", "OUT.png", "", "diffuse: draw the records of the last frame over its image"},
             {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
             {"resolution", "WxH", "the scene's", "image size"},
             {"threads", "N", "0 = all cores", "render threads"},
@@ -30,6 +36,17 @@ const CommandSpec &renderCommandSpec() {
 }
 
 namespace {
+
+/// The options a scene's "render" block may set.
+const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
+                                        "frames", "seed", "exposure"};
+
+/// A positive finite number.
+float parsePositive(const std::string &text, const std::string &where) {
+    const float v = parseFloat(text, where);
+    if (!(v > 0.0f)) throw InputError(where + ": must be > 0 (got '" + text + "')");
+    return v;
+}
 
 /// Where one setting came from, for messages, and its text.
 struct Source {
@@ -71,9 +88,12 @@ void parseResolution(const Source &src, RenderJob &job) {
 RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     for (auto it = scene.renderDefaults.begin(); it != scene.renderDefaults.end(); ++it) {
         bool known = false;
-        for (const char *k : {"mode", "spp", "bounces", "mis", "rr-depth", "frames", "seed", "exposure"}) known = known || it.key() == k;
-        if (!known)
-            throw InputError(scene.path + ": render." + it.key() + ": unknown key (known: mode, spp, bounces, mis, rr-depth, frames, seed, exposure)");
+        for (const char *k : kSceneRenderKeys) known = known || it.key() == k;
+        if (!known) {
+            std::string list;
+            for (const char *k : kSceneRenderKeys) list += (list.empty() ? "" : ", ") + std::string(k);
+            throw InputError(scene.path + ": render." + it.key() + ": unknown key (known: " + list + ")");
+        }
     }
     RenderJob job;
     job.render.width = scene.width;
@@ -93,6 +113,17 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     }
     if (auto s = lookup(scene, args, "rr-depth")) job.render.pt.rrDepth = parseInt(s->text, s->where, 1, 1000);
     if (auto s = lookup(scene, args, "frames")) parseFrames(*s, scene.frames, job);
+    DiffuseModeSettings &d = job.diffuse;
+    if (auto s = lookup(scene, args, "accuracy")) d.cache.accuracy = parsePositive(s->text, s->where);
+    if (auto s = lookup(scene, args, "hemisphere")) d.gather.hemisphere = parseInt(s->text, s->where, 1, 256);
+    if (auto s = lookup(scene, args, "min-spacing")) d.gather.minSpacing = parsePositive(s->text, s->where);
+    if (auto s = lookup(scene, args, "max-spacing")) d.gather.maxSpacing = parsePositive(s->text, s->where);
+    if (d.gather.maxSpacing < d.gather.minSpacing) throw InputError("trc render: --max-spacing must be >= --min-spacing");
+    if (auto s = lookup(scene, args, "weight")) {
+        if (s->text != "kappa" && s->text != "ward") throw InputError(s->where + ": expected kappa or ward (got '" + s->text + "')");
+        d.cache.weight = s->text == "kappa" ? WeightKind::KappaMax : WeightKind::Ward;
+    }
+    if (auto v = args.get("debug-records")) job.debugRecords = *v;
     if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
     if (auto s = lookup(scene, args, "exposure")) job.exposure = parseFloat(s->text, s->where);
     if (auto v = args.get("resolution")) parseResolution({*v, "trc render: --resolution"}, job);
@@ -102,6 +133,9 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
         job.outDir = *v;
     }
     job.quiet = args.has("quiet");
+    // Gather rays see B - 1 further bounces, so diffuse mode with B bounces matches pt with B.
+    d.gather.pathTracing = job.render.pt;
+    d.gather.pathTracing.bounces = std::max(0, job.render.pt.bounces - 1);
     return job;
 }
 
@@ -116,6 +150,11 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"threads", effectiveThreads},
             {"seed", render.seed},
             {"exposure", exposure},
+            {"accuracy", diffuse.cache.accuracy},
+            {"hemisphere", diffuse.gather.hemisphere},
+            {"min_spacing", diffuse.gather.minSpacing},
+            {"max_spacing", diffuse.gather.maxSpacing},
+            {"weight", diffuse.cache.weight == WeightKind::KappaMax ? "kappa" : "ward"},
             {"out", outDir},
             {"quiet", quiet}};
 }

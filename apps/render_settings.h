@@ -5,6 +5,7 @@
 #include "apps/options.h"
 #include "core/renderer.h"
 #include "core/scene.h"
+#include "radiance/diffuse_mode.h"
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,8 @@ namespace trc {
 struct RenderJob {
     std::string mode = "pt";  ///< pt | diffuse | radiance | auto
     RenderSettings render;
+    DiffuseModeSettings diffuse;       ///< cache settings of --mode diffuse
+    std::string debugRecords;          ///< PNG path for record positions, empty = none
     int firstFrame = 0, lastFrame = 0; ///< inclusive
     int threads = 0;          ///< 0 = all hardware threads
     std::string outDir;

@@ -20,4 +20,14 @@ Ray Camera::generateRay(float px, float py) const {
     return Ray(eye, (forward + x * right + y * up).normalized());
 }
 
+bool Camera::project(const Point3f &p, float &px, float &py) const {
+    const Vector3f d = p - eye;
+    const float z = d.dot(forward);
+    if (!(z > 0.0f)) return false;
+    const float x = d.dot(right) / (z * tanHalfFovX), y = d.dot(up) / (z * tanHalfFovX * (float(height) / float(width)));
+    px = 0.5f * (x + 1.0f) * float(width);
+    py = 0.5f * (1.0f - y) * float(height);
+    return true;
+}
+
 } // namespace trc

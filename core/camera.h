@@ -19,6 +19,9 @@ struct Camera {
     /// of the top-left pixel, (width, height) the bottom-right corner.
     Ray generateRay(float px, float py) const;
 
+    /// Image position (pixels) of a world point, false when it is behind the camera.
+    bool project(const Point3f &p, float &px, float &py) const;
+
     /// Size of one pixel's footprint at distance 1 along the view axis.
     float pixelAngle() const { return 2.0f * tanHalfFovX / float(width); }
 };

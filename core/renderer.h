@@ -4,9 +4,15 @@
 #pragma once
 
 #include "core/accel.h"
+#include "core/camera.h"
 #include "core/image.h"
 #include "core/path_tracer.h"
 #include "core/progress.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <mutex>
 
 namespace trc {
 
@@ -17,9 +23,23 @@ struct RenderSettings {
     PathTracerSettings pt;
 };
 
+/// Cache lookups made while shading (zero in pt mode).
+struct LookupCounters {
+    uint64_t lookups = 0;       ///< interpolations asked of a cache
+    uint64_t recordsUsed = 0;   ///< records that contributed, summed over lookups
+    uint64_t fallbacks = 0;     ///< lookups that found no usable record
+    LookupCounters &operator+=(const LookupCounters &o) {
+        lookups += o.lookups;
+        recordsUsed += o.recordsUsed;
+        fallbacks += o.fallbacks;
+        return *this;
+    }
+};
+
 struct FrameResult {
     Image image;
     RayCounters rays;
+    LookupCounters lookups;
     uint64_t invalidSamples = 0; ///< NaN/Inf path samples, replaced by black
 };
 
@@ -30,7 +50,55 @@ int tileCount(int width, int height);
 /// The sx x sy strata grid for n samples: the largest sx <= sqrt(n) dividing n.
 void strataGrid(int n, int &sx, int &sy);
 
-/// Renders frame `frame` of accel's scene (accel is moved to that frame).
+/// Renders an image whose every sample is radiance(cameraRay, rng, rays, lookups).
+template <class RadianceFn>
+FrameResult renderImage(const Camera &camera, int frame, const RenderSettings &settings, ProgressReporter *progress, RadianceFn &&radiance) {
+    FrameResult result;
+    result.image = Image(settings.width, settings.height);
+    const int tilesX = (settings.width + kTileSize - 1) / kTileSize;
+    int sx, sy;
+    strataGrid(settings.spp, sx, sy);
+    std::mutex mutex;
+    tbb::parallel_for(tbb::blocked_range<int>(0, tileCount(settings.width, settings.height), 1), [&](const tbb::blocked_range<int> &range) {
+        for (int tile = range.begin(); tile < range.end(); ++tile) {
+            RayCounters rays;
+            LookupCounters lookups;
+            uint64_t invalid = 0;
+            const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+            for (int y = y0; y < std::min(y0 + kTileSize, settings.height); ++y)
+                for (int x = x0; x < std::min(x0 + kTileSize, settings.width); ++x) {
+                    const uint64_t pixel = uint64_t(y) * uint64_t(settings.width) + uint64_t(x);
+                    Color3f sum = Color3f::Zero();
+                    for (int s = 0; s < settings.spp; ++s) {
+                        PCG32 rng = sampleRng(settings.seed, uint32_t(frame), pixel, uint32_t(s));
+                        // Stratum (s % sx, s / sx) of the pixel, jittered.
+                        const float px = float(x) + (float(s % sx) + rng.nextFloat()) / float(sx);
+                        const float py = float(y) + (float(s / sx) + rng.nextFloat()) / float(sy);
+                        Color3f L = radiance(camera.generateRay(px, py), rng, rays, lookups);
+                        if (!isFinite(L)) { // a NaN or Inf sample must never reach the image; it is counted
+                            L = Color3f::Zero();
+                            ++invalid;
+                        }
+                        sum += L;
+                    }
+                    result.image.at(x, y) = sum / float(settings.spp);
+                }
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                result.rays += rays;
+                result.lookups += lookups;
+                result.invalidSamples += invalid;
+            }
+            if (progress) progress->update(1);
+        }
+    });
+    return result;
+}
+
+/// The camera of accel's scene at a frame, for an image of the settings' size.
+Camera frameCamera(const Scene &scene, int frame, const RenderSettings &settings);
+
+/// Renders frame `frame` of accel's scene in pt mode (accel is moved to that frame).
 FrameResult renderFrame(Accel &accel, int frame, const RenderSettings &settings, ProgressReporter *progress);
 
 } // namespace trc

@@ -1,0 +1,60 @@
+#include "radiance/irradiance_gather.h"
+
+#include "radiance/hemisphere.h"
+
+#include <limits>
+
+namespace trc {
+
+IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at,
+                                         PCG32 &rng, RayCounters &rays) {
+    HemisphereStrata h(settings.hemisphere, phiDivisions(settings.hemisphere));
+    stratifiedDirections(h, rng);
+    const Frame frame(at.n);
+    const Point3f origin = offsetRayOrigin(at.p, at.ng, accel.sceneScale());
+    for (size_t i = 0; i < h.dirs.size(); ++i) {
+        const Vector3f d = frame.toWorld(h.dirs[i]);
+        h.distance[i] = std::numeric_limits<float>::infinity();
+        if (d.dot(at.ng) <= 0.0f) continue; // below the geometric surface: no light
+        const Ray ray(origin, d);
+        ++rays.indirect;
+        Hit hit;
+        if (!accel.intersect(ray, hit)) continue;
+        // Distances below one pixel footprint are below what the cache can resolve (and a hit at
+        // t = 0 in a concave corner would make the gradients divide by zero): clamp them there.
+        h.distance[i] = std::max(hit.t, at.footprint);
+        h.radiance[i] = radianceFromHit(accel, emitters, settings.pathTracing, ray, hit, false, rng, rays);
+    }
+    const HemisphereEstimate est = estimateHemisphere(h);
+    IrradianceRecord r;
+    r.p = at.p;
+    r.n = at.n;
+    r.E = est.E;
+    r.harmonicMeanDistance = est.harmonicMeanDistance;
+    r.minHitDistance = est.minHitDistance;
+    Matrix3f toWorld;
+    toWorld << frame.s, frame.t, frame.n;
+    r.rotationalGradient = toWorld * est.rotationalGradient;
+    r.translationalGradient = toWorld * est.translationalGradient;
+    const Vector3f extent = accel.bounds().isEmpty() ? Vector3f::Ones() : Vector3f(accel.bounds().sizes());
+    setRecordRadius(r, at.footprint, settings, extent.maxCoeff());
+    return r;
+}
+
+void setRecordRadius(IrradianceRecord &r, float footprint, const GatherSettings &settings, float sceneExtent) {
+    // Screen-space limits (Mitsuba: 3 and 20 footprints), within [0.005, 0.32] x the scene's extent.
+    r.rMax = std::max(0.005f * sceneExtent, std::min(settings.maxSpacing * footprint, 0.32f * sceneExtent));
+    r.rMin = std::min(settings.minSpacing * footprint, r.rMax);
+    float R = std::min(0.5f * r.minHitDistance, 0.32f * sceneExtent);
+    // Gradient limiting (Krivanek et al. 2005): R <= E / |grad_t E| per channel.
+    for (int c = 0; c < 3; ++c) {
+        const float g = r.translationalGradient.col(c).norm();
+        if (g > 0.0f && r.E[c] > 0.0f) R = std::min(R, r.E[c] / g);
+    }
+    r.unclampedRadius = R;
+    r.radius = clampRadius(r);
+    // A radius clamped up would extrapolate the gradient too far: damp it by R / R_min.
+    if (R < r.rMin && r.rMin > 0.0f) r.translationalGradient *= R / r.rMin;
+}
+
+} // namespace trc

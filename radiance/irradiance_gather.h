@@ -1,0 +1,36 @@
+// Computing one irradiance record: gather a stratified hemisphere at a point,
+// estimate E, distances and gradients, and set the validity radius with its
+// clamps (screen-space, scene size, gradient limiting).
+#pragma once
+
+#include "core/path_tracer.h"
+#include "radiance/irradiance_record.h"
+
+namespace trc {
+
+struct RecordPlacement {
+    Point3f p;
+    Normal3f n;        ///< shading normal on the viewer's side: the record's hemisphere
+    Normal3f ng;       ///< geometric normal on the same side (ray offsets, horizon)
+    float footprint;   ///< side of one pixel's projection onto the surface at p
+};
+
+struct GatherSettings {
+    int hemisphere = 12;       ///< M theta divisions; N = round(pi M) phi divisions. Default 12 (456 rays).
+    float minSpacing = 3.0f;   ///< R_min in pixel footprints (Mitsuba's 3). Default 3.
+    float maxSpacing = 20.0f;  ///< R_max in pixel footprints (Mitsuba's 20). Default 20.
+    /// Path tracing of each gather ray's hit: bounces = B - 1 for `--bounces B`.
+    PathTracerSettings pathTracing;
+};
+
+/// The record at `at`. Each gather ray's radiance is the light leaving its hit
+/// toward p by path tracing (emission excluded: direct light is per pixel).
+IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at,
+                                         PCG32 &rng, RayCounters &rays);
+
+/// The radius rules applied to a record whose E, distances and gradients are set:
+/// R = min(minHitDistance/2, scene cap), gradient limiting R <= E_c/|grad_t E_c|,
+/// clamp to [rMin, rMax], and the translational gradient damped by R_unclamped/rMin when clamped up.
+void setRecordRadius(IrradianceRecord &r, float footprint, const GatherSettings &settings, float sceneExtent);
+
+} // namespace trc

@@ -495,7 +495,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse with one error line and exit status 2."""
 
     def error(self, message):
-        print(f"{PROG}: error: {message}", file=sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
         sys.exit(2)
 
 

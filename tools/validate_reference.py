@@ -263,7 +263,7 @@ def build_parser():
     p.add_argument("--quick", action="store_true", help="64x64, 128 spp, noise-aware tolerance (default: off)")
     p.add_argument("--scenes", type=lambda s: [x for x in s.split(",") if x],
                    help="comma-separated scenes (default: the Phong-free shipped and test scenes)")
-    p.add_argument("--frames", type=int_list, help="comma-separated frames (default: first, middle, last)")
+    p.add_argument("--frames", type=int_list, help="comma-separated frames (default: 0 if static, else first, middle and last; --quick first and last)")
     p.add_argument("--spp", type=ms.positive_int, help="even samples per pixel (default: 1024; --quick 128)")
     p.add_argument("--resolution", type=ms.parse_resolution, help="WxH (default: 128x128; --quick 64x64)")
     p.add_argument("--bounces", type=ms.non_negative_int, default=3, help="indirect bounces (default: 3)")
@@ -286,6 +286,7 @@ def check_args(args):
     if not (os.path.isfile(args.trc) and os.access(args.trc, os.X_OK)):
         raise ms.InputError(f"--trc: {args.trc}: not an executable file")
     args.table = args.table or os.path.join(args.out, "table.md")
+    ms._mitsuba(args.variant)  # an unknown variant is bad input, found before any render
     scenes = args.scenes or default_scenes()
     plan = []
     for s in scenes:
@@ -303,7 +304,11 @@ def main(argv=None):
         return 2
     rows = []
     for scene, frame in plan:
-        rows.append(run_frame(args, scene, frame))
+        try:
+            rows.append(run_frame(args, scene, frame))
+        except RuntimeError as e:
+            print(f"{PROG}: error: {e}", file=sys.stderr)
+            return 1
         r = rows[-1]
         print(f"{r['scene']} frame {frame}: blocks {100 * r['blocks']:.1f}%, mean ratio {r['mean_ratio']:.4f}, "
               f"{'pass' if r['pass'] else 'FAIL'}", file=sys.stderr, flush=True)

@@ -42,7 +42,6 @@ import argparse
 import json
 import math
 import os
-import struct
 import sys
 import tempfile
 import time

@@ -27,7 +27,6 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
 Exit status: 0 all checks pass, 1 otherwise.
 """
 
-import argparse
 import json
 import math
 import os

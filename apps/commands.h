@@ -11,6 +11,7 @@ int renderCommand(const std::vector<std::string> &args);
 int infoCommand(const std::vector<std::string> &args);
 int diffCommand(const std::vector<std::string> &args);
 int shTableCommand(const std::vector<std::string> &args);
+int compareCommand(const std::vector<std::string> &args);
 int benchCommand(const std::vector<std::string> &args);
 int benchSh(const std::vector<std::string> &args);
 int benchPt(const std::vector<std::string> &args);

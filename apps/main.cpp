@@ -20,6 +20,7 @@ const char *kUsage =
     "  render SCENE.json   render frames to EXR + PNG, with stats.json\n"
     "  info SCENE.json     describe a scene and the effects it calls for\n"
     "  diff A.exr B.exr    error of A against the reference B\n"
+    "  compare SCENE.json  diffuse mode next to a converged pt reference, with the error\n"
     "  sh-table            Phong exponent and GGX alpha each SH order represents, and its rotation cost\n"
     "  bench NAME          benchmarks (sh: SH rotation and evaluation; pt: traced rays/s against raw Embree)\n"
     "\n"
@@ -31,7 +32,7 @@ int main(int argc, char **argv) {
     using Command = int (*)(const std::vector<std::string> &);
     const std::map<std::string, Command> commands = {
         {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"diff", trc::diffCommand},
-        {"sh-table", trc::shTableCommand}, {"bench", trc::benchCommand}};
+        {"compare", trc::compareCommand}, {"sh-table", trc::shTableCommand}, {"bench", trc::benchCommand}};
     if (argc < 2) {
         std::cerr << kUsage;
         return 2;
@@ -47,7 +48,7 @@ int main(int argc, char **argv) {
     }
     auto it = commands.find(name);
     if (it == commands.end()) {
-        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff, sh-table, bench; see trc --help)\n";
+        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff, compare, sh-table, bench; see trc --help)\n";
         return 2;
     }
     try {

@@ -2,6 +2,8 @@
 
 #include "radiance/weights.h"
 
+#include <algorithm>
+
 namespace trc {
 
 IrradianceCache::IrradianceCache(const Eigen::AlignedBox3f &sceneBounds, const IrradianceCacheSettings &settings)
@@ -22,13 +24,22 @@ float IrradianceCache::weight(const Point3f &p, const Normal3f &n, const Irradia
 
 void IrradianceCache::insert(IrradianceRecord record) {
     if (settings_.neighborClamping) {
-        // Records whose centres lie within the new record's radius.
-        for (uint32_t id : octree_.queryBall(record.p, record.unclampedRadius))
-            if ((records_[id].p - record.p).norm() < record.unclampedRadius) neighborClamp(record, records_[id]);
+        // Records whose centres lie within the new record's radius, and those whose radius covers the new record.
+        std::vector<uint32_t> near = octree_.queryBall(record.p, record.unclampedRadius);
+        octree_.lookup(record.p, [&](uint32_t id) { near.push_back(id); });
+        std::sort(near.begin(), near.end());
+        near.erase(std::unique(near.begin(), near.end()), near.end());
+        for (uint32_t id : near) {
+            const float d = (records_[id].p - record.p).norm();
+            if (d < record.unclampedRadius || d < records_[id].unclampedRadius) neighborClamp(record, records_[id]);
+        }
     }
     const uint32_t id = uint32_t(records_.size());
     records_.push_back(record);
-    octree_.insert(id, record.p, recordReach(record, kappa()));
+    // Stored over max(R, reach): lookups at a new record's position then also find the records
+    // whose radius (not only whose weighted reach) covers it, as neighbor clamping needs.
+    octree_.insert(id, record.p, std::max(record.unclampedRadius > 0.0f ? std::max(record.radius, record.unclampedRadius) : record.radius,
+                                          recordReach(record, kappa())));
 }
 
 Interpolation IrradianceCache::interpolate(const Point3f &p, const Normal3f &n) const {

@@ -18,7 +18,7 @@ const CommandSpec &renderCommandSpec() {
             {"bounces", "B", "3", "indirect bounces; 0 = direct light only (Mitsuba max_depth = B + 2)"},
             {"mis", "on|off", "on", "pt: combine light and BSDF sampling by the power heuristic, or light sampling only"},
             {"rr-depth", "N", "5", "pt: Russian roulette from bounce N on"},
-            {"accuracy", "A", "0.5", "diffuse: irradiance cache accuracy a (smaller = more records); kappa = 1/a"},
+            {"accuracy", "A", "1", "diffuse: irradiance cache accuracy a (smaller = more records); kappa = 1/a"},
             {"hemisphere", "M", "12", "diffuse: gather strata M x round(pi M) per record"},
             {"min-spacing", "F", "3", "diffuse: smallest record radius, in pixel footprints"},
             {"max-spacing", "F", "20", "diffuse: largest record radius, in pixel footprints"},

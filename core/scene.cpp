@@ -172,7 +172,8 @@ struct Context {
 };
 
 void readMesh(const JsonReader &o, const JsonReader &meshKey, Object &obj, Context &ctx, bool hasMaterial) {
-    const std::string objPath = ctx.baseDir + meshKey.string();
+    const std::string rel = meshKey.string();
+    const std::string objPath = !rel.empty() && rel[0] == '/' ? rel : ctx.baseDir + rel; // absolute paths stay as they are
     ObjMesh loaded;
     try {
         loaded = loadObj(objPath);

@@ -14,8 +14,9 @@ enum class WeightKind { KappaMax, Ward };
 
 struct IrradianceCacheSettings {
     /// User accuracy a: smaller is more accurate (more records). kappa = 1/a in
-    /// the kappa-max weight, the threshold 1/a in Ward's. Default 0.5.
-    float accuracy = 0.5f;
+    /// the kappa-max weight, the threshold 1/a in Ward's. Default 1 (on cornell-box and diffuse-room at
+    /// 128x128 it gives the error of a = 0.5 with a quarter of the records).
+    float accuracy = 1.0f;
     WeightKind weight = WeightKind::KappaMax; ///< default kappa-max
     /// Interpolation needs at least this total weight; below it a new record is due. Default 0.3.
     float minWeight = 0.3f;

@@ -177,7 +177,8 @@ TEST_CASE("record octree lookups see every record whose extent holds the point",
 
 namespace {
 
-FrameResult renderDiffuse(const Scene &scene, int threads, int size, int spp, int bounces, std::vector<IrradianceRecord> *records = nullptr) {
+FrameResult renderDiffuse(const Scene &scene, int threads, int size, int spp, int bounces, std::vector<IrradianceRecord> *records = nullptr,
+                          float accuracy = 1.0f) {
     RenderThreads t(threads);
     Accel accel(scene);
     RenderSettings rs;
@@ -185,6 +186,7 @@ FrameResult renderDiffuse(const Scene &scene, int threads, int size, int spp, in
     rs.spp = spp;
     rs.pt.bounces = bounces;
     DiffuseModeSettings ds;
+    ds.cache.accuracy = accuracy;
     ds.gather.pathTracing = rs.pt;
     ds.gather.pathTracing.bounces = bounces - 1;
     CacheFrameStats stats;
@@ -221,7 +223,7 @@ TEST_CASE("diffuse mode in the furnace matches the geometric series", "[irradian
     const Scene scene = parseScene(json, "furnace.json");
     const int bounces = 4;
     std::vector<IrradianceRecord> records;
-    const FrameResult fr = renderDiffuse(scene, 2, 24, 16, bounces, &records);
+    const FrameResult fr = renderDiffuse(scene, 2, 24, 16, bounces, &records, 0.5f); // a = 0.5: enough records for their statistics
     double expected = 0.0, q = a * (1.0 - r * r);
     for (int k = 0; k <= bounces; ++k) expected += a * r * r * std::pow(q, k);
     double mean = 0.0;

@@ -2,17 +2,18 @@
 """Diffuse mode against pt at equal time, on diffuse pixels.
 
     tools/equal_time.py [--scenes A.json,B.json] [--frame F] [--resolution WxH]
-        [--bounces B] [--ref-spp N] [--out DIR] [--trc PATH]
+        [--bounces B] [--ref-spp N] [--cache-spp N] [--out DIR] [--trc PATH]
 
 For each scene:
   1. a converged pt reference at --ref-spp (default 4096) samples per pixel;
-  2. diffuse mode at the scene's settings: its wall time T_d and relMSE e_d;
+  2. diffuse mode at --cache-spp samples per pixel (its direct light needs them; the
+     cache itself is per frame): its wall time T_d and relMSE e_d;
   3. pt at the spp whose wall time matches T_d (from a timed 8-spp run): e_pt;
   4. the pt spp (and time) that would reach e_d, from relMSE ~ 1/spp.
 relMSE is trc diff's, mean over pixels of (a - b)^2 / (b^2 + 0.01) on luminance,
-taken over diffuse pixels only: a mask render (the scene with no light, its glossy
-materials turned into red emitters and its emitters into blue ones, 4 spp) keeps
-the pixels that show neither.
+taken over diffuse pixels only: a mask render (the scene with black diffuse
+materials, its glossy materials turned into red emitters and its emitters into blue
+ones, 4 spp) keeps the pixels that show neither.
 
 Options and defaults:
   --scenes LIST     comma-separated scenes (default: scenes/cornell-box.json,scenes/diffuse-room.json)
@@ -20,6 +21,7 @@ Options and defaults:
   --resolution WxH  image size (default 128x128)
   --bounces B       indirect bounces (default 3)
   --ref-spp N       reference samples per pixel (default 4096)
+  --cache-spp N     diffuse mode's samples per pixel (default 128)
   --out DIR         renders and table.md (default out/equal-time)
   --trc PATH        trc executable (default build/release/trc)
 
@@ -60,7 +62,7 @@ def is_glossy(m):
 
 
 def mask_scene(scene_path, tmpdir):
-    """A copy of the scene lit by nothing, whose glossy materials are red emitters and lights blue ones."""
+    """A copy of the scene with black diffuse surfaces, glossy materials as red emitters and lights as blue ones."""
     scene = json.load(open(scene_path))
     base = os.path.dirname(os.path.abspath(scene_path))
     mats = {}
@@ -68,7 +70,7 @@ def mask_scene(scene_path, tmpdir):
         if m["type"] == "emitter" or is_glossy(m):
             mats[name] = {"type": "emitter", "radiance": [0, 0, 1] if m["type"] == "emitter" else [1, 0, 0]}
         else:
-            mats[name] = m
+            mats[name] = {"type": "diffuse", "albedo": [0, 0, 0]}  # black: only what the camera sees directly shows
     scene["materials"] = mats
     for o in scene["objects"]:
         if "mesh" in o:
@@ -101,6 +103,7 @@ def main():
     p.add_argument("--resolution", default="128x128")
     p.add_argument("--bounces", type=int, default=3)
     p.add_argument("--ref-spp", type=int, default=4096)
+    p.add_argument("--cache-spp", type=int, default=128)
     p.add_argument("--out", default="out/equal-time")
     p.add_argument("--trc", default=os.path.join(ROOT, "build/release/trc"))
     a = p.parse_args()
@@ -116,7 +119,7 @@ def main():
             out = os.path.join(a.out, name)
             mask = diffuse_mask(a.trc, s, a.frame, a.resolution, tmp)
             ref, _ = render(a.trc, s, os.path.join(out, "reference"), common + ["--mode", "pt", "--spp", str(a.ref_spp), "--seed", "77"])
-            cache, t_d = render(a.trc, s, os.path.join(out, "diffuse"), common + ["--mode", "diffuse"])
+            cache, t_d = render(a.trc, s, os.path.join(out, "diffuse"), common + ["--mode", "diffuse", "--spp", str(a.cache_spp)])
             _, t8 = render(a.trc, s, os.path.join(out, "pt8"), common + ["--mode", "pt", "--spp", "8"])
             spp_eq = max(1, int(round(8 * t_d / t8)))
             pt, t_pt = render(a.trc, s, os.path.join(out, "pt-equal"), common + ["--mode", "pt", "--spp", str(spp_eq)])

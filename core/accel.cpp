@@ -16,31 +16,35 @@ static void embreeError(void *, RTCError code, const char *message) {
     std::_Exit(1);
 }
 
-static RTCScene buildPrototype(RTCDevice device, const Object &obj) {
-    RTCScene scene = rtcNewScene(device);
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+/// The Embree geometry of an object, in model space, or placed by `world` (static objects).
+static RTCGeometry buildGeometry(RTCDevice device, const Object &obj, const Similarity &world) {
     RTCGeometry geom;
     if (obj.isSphere) {
         geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
         float *v = static_cast<float *>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
-        v[0] = obj.sphere.center.x();
-        v[1] = obj.sphere.center.y();
-        v[2] = obj.sphere.center.z();
-        v[3] = obj.sphere.radius;
+        const Point3f c = world.point(obj.sphere.center);
+        std::memcpy(v, c.data(), 3 * sizeof(float));
+        v[3] = obj.sphere.radius * world.scale;
     } else {
         const TriangleMesh &m = obj.mesh;
         geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
         float *v = static_cast<float *>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
-        for (size_t i = 0; i < m.positions.size(); ++i) std::memcpy(v + 3 * i, m.positions[i].data(), 3 * sizeof(float));
+        for (size_t i = 0; i < m.positions.size(); ++i) {
+            const Point3f p = world.point(m.positions[i]);
+            std::memcpy(v + 3 * i, p.data(), 3 * sizeof(float));
+        }
         unsigned *idx = static_cast<unsigned *>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
         for (size_t i = 0; i < m.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) idx[3 * i + size_t(k)] = unsigned(m.triangles[i][k]);
     }
     rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(scene, geom, 0);
-    rtcReleaseGeometry(geom);
-    rtcCommitScene(scene);
+    return geom;
+}
+
+static RTCScene newScene(RTCDevice device) {
+    RTCScene scene = rtcNewScene(device);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
     return scene;
 }
 
@@ -48,14 +52,36 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("cannot create Embree device");
     rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
-    top_ = rtcNewScene(device_);
+    // A scene where nothing moves is one world-space BVH. Otherwise every object is its
+    // own model-space scene, instanced with its transform at the current frame.
+    // (Measured with trc bench pt: flattening the static cornell-box gives 1.3x the
+    // rays/s of instancing, while sharing one BVH among the static objects of an
+    // animated scene is slower than one instance per object.)
+    bool anyAnimated = false;
+    for (const Object &obj : scene.objects) anyAnimated = anyAnimated || obj.track.animated();
+    // The top level holds the triangles themselves (robust traversal, as every geometry
+    // scene) or only instances (default flags: robust mode slows instance traversal).
+    top_ = anyAnimated ? rtcNewScene(device_) : newScene(device_);
+    instances_.assign(scene.objects.size(), nullptr);
     for (size_t i = 0; i < scene.objects.size(); ++i) {
-        prototypes_.push_back(buildPrototype(device_, scene.objects[i]));
+        const Object &obj = scene.objects[i];
+        if (!anyAnimated) {
+            RTCGeometry geom = buildGeometry(device_, obj, obj.track.eval(0.0f));
+            rtcAttachGeometryByID(top_, geom, unsigned(i));
+            rtcReleaseGeometry(geom);
+            continue;
+        }
+        RTCScene proto = newScene(device_);
+        RTCGeometry geom = buildGeometry(device_, obj, Similarity());
+        rtcAttachGeometryByID(proto, geom, 0);
+        rtcReleaseGeometry(geom);
+        rtcCommitScene(proto);
+        prototypes_.push_back(proto);
         RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-        rtcSetGeometryInstancedScene(inst, prototypes_.back());
+        rtcSetGeometryInstancedScene(inst, proto);
         rtcSetGeometryTimeStepCount(inst, 1);
         rtcAttachGeometryByID(top_, inst, unsigned(i));
-        instances_.push_back(inst);
+        instances_[i] = inst;
     }
     transforms_.resize(scene.objects.size());
     inverses_.resize(scene.objects.size());
@@ -64,21 +90,25 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
 }
 
 Accel::~Accel() {
-    for (RTCGeometry g : instances_) rtcReleaseGeometry(g);
+    for (RTCGeometry g : instances_)
+        if (g) rtcReleaseGeometry(g);
     for (RTCScene s : prototypes_) rtcReleaseScene(s);
     if (top_) rtcReleaseScene(top_);
     if (device_) rtcReleaseDevice(device_);
 }
 
 void Accel::setFrame(float t) {
-    if (t == frame_) return;
+    if (t == frame_ && committed_) return;
     frame_ = t;
+    if (committed_ && prototypes_.empty()) return; // nothing moves
+    committed_ = true;
     for (size_t i = 0; i < instances_.size(); ++i) {
         transforms_[i] = scene_.objects[i].track.eval(t);
         inverses_[i] = transforms_[i].inverse();
         placements_[i].rotation = transforms_[i].rotation.toRotationMatrix();
         placements_[i].linear = placements_[i].rotation * transforms_[i].scale;
         placements_[i].translate = transforms_[i].translate;
+        if (!instances_[i]) continue;
         float m[12];
         transforms_[i].toRowMajor3x4(m);
         rtcSetGeometryTransform(instances_[i], 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
@@ -143,7 +173,8 @@ bool Accel::occluded(const Ray &ray) const {
 }
 
 void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
-    const uint32_t oi = rh.hit.instID[0];
+    // Geometry in the top level (a static scene) carries the object index as its geomID.
+    const uint32_t oi = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
     const Object &obj = scene_.objects[oi];
     const Placement &pl = placements_[oi];
     hit.t = rh.ray.tfar;

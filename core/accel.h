@@ -1,7 +1,7 @@
-// Embree 3 ray tracing of a Scene at one frame. Each object is its own Embree
-// scene (built once, in model space); a top-level scene instances them with the
-// object's transform at the current frame, so rigid animation only re-commits
-// the instances.
+// Embree 3 ray tracing of a Scene at one frame. A scene where nothing moves is
+// one world-space BVH; otherwise each object is its own Embree scene (built
+// once, in model space) instanced with its transform at the current frame, so
+// rigid animation only re-commits the top level.
 #pragma once
 
 #include "core/ray.h"
@@ -63,10 +63,11 @@ private:
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;
     std::vector<RTCScene> prototypes_;
-    std::vector<RTCGeometry> instances_;
+    std::vector<RTCGeometry> instances_; ///< per object; null when nothing moves
     std::vector<Similarity> transforms_, inverses_;
     std::vector<Placement> placements_;
     float frame_ = -1.0f, sceneScale_ = 1.0f;
+    bool committed_ = false; ///< the top level has been built once
     Eigen::AlignedBox3f bounds_;
 };
 

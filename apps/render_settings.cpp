@@ -18,6 +18,7 @@ const CommandSpec &renderCommandSpec() {
             {"bounces", "B", "3", "indirect bounces; 0 = direct light only (Mitsuba max_depth = B + 2)"},
             {"mis", "on|off", "on", "pt: combine light and BSDF sampling by the power heuristic, or light sampling only"},
             {"rr-depth", "N", "5", "pt: Russian roulette from bounce N on"},
+            {"light-samples", "N", "1", "area-light samples (shadow rays) per shading point"},
             {"accuracy", "A", "1", "diffuse: irradiance cache accuracy a (smaller = more records); kappa = 1/a"},
             {"hemisphere", "M", "12", "diffuse: gather strata M x round(pi M) per record"},
             {"min-spacing", "F", "3", "diffuse: smallest record radius, in pixel footprints"},
@@ -38,7 +39,7 @@ const CommandSpec &renderCommandSpec() {
 namespace {
 
 /// The options a scene's "render" block may set.
-const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
+const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "light-samples", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
                                         "frames", "seed", "exposure"};
 
 /// A positive finite number.
@@ -112,6 +113,7 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
         job.render.pt.mis = s->text == "on";
     }
     if (auto s = lookup(scene, args, "rr-depth")) job.render.pt.rrDepth = parseInt(s->text, s->where, 1, 1000);
+    if (auto s = lookup(scene, args, "light-samples")) job.render.pt.lightSamples = parseInt(s->text, s->where, 1, 1024);
     if (auto s = lookup(scene, args, "frames")) parseFrames(*s, scene.frames, job);
     DiffuseModeSettings &d = job.diffuse;
     if (auto s = lookup(scene, args, "accuracy")) d.cache.accuracy = parsePositive(s->text, s->where);
@@ -145,6 +147,7 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"bounces", render.pt.bounces},
             {"mis", render.pt.mis ? "on" : "off"},
             {"rr_depth", render.pt.rrDepth},
+            {"light_samples", render.pt.lightSamples},
             {"frames", {firstFrame, lastFrame}},
             {"resolution", {render.width, render.height}},
             {"threads", effectiveThreads},

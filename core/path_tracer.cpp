@@ -21,7 +21,7 @@ Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const Path
             if (depth == 0 && countEmission) L += emitted(sp);
             break;
         }
-        L += throughput * directLight(accel, emitters, sp, settings.mis, rng, rays);
+        L += throughput * directLight(accel, emitters, sp, settings.mis, settings.lightSamples, rng, rays);
 
         // Continue along a BSDF sample. At the last bounce it only looks for emitters (MIS's BSDF half).
         const float uLobe = rng.nextFloat();
@@ -42,7 +42,7 @@ Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const Path
             if (settings.mis) {
                 const float cosLight = next.hit.ng.dot(-wi);
                 const float pdfLight = areaToSolidAngle(emitters.pdfArea(hit.object, hit.prim), hit.t * hit.t, cosLight);
-                L += throughput * emitted(next) * powerHeuristic(bs.pdf, pdfLight);
+                L += throughput * emitted(next) * powerHeuristic(bs.pdf, float(settings.lightSamples) * pdfLight);
             }
             break; // emitters reflect nothing
         }

@@ -14,6 +14,8 @@ struct PathTracerSettings {
     /// Combine light sampling and BSDF sampling of area emitters by the power
     /// heuristic (true), or use light sampling alone (false). Default true.
     bool mis = true;
+    /// Area-light samples (shadow rays) per path vertex. Default 1.
+    int lightSamples = 1;
 };
 
 /// Radiance leaving a first hit toward -ray.d, by path tracing from it.

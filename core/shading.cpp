@@ -42,28 +42,30 @@ static bool visible(const Accel &accel, const ShadingPoint &sp, const Point3f &t
     return !accel.occluded(Ray(o, d / dist, dist * (1.0f - 1e-5f)));
 }
 
-Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, PCG32 &rng, RayCounters &rays) {
+/// One light-sampling estimate of an area emitter's reflected light, of n taken
+/// (Veach 1997 multi-sample MIS: the power heuristic on n pdfLight against pdfBsdf).
+static Color3f areaLightSample(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, int n, PCG32 &rng, RayCounters &rays) {
+    const float uSel = rng.nextFloat();
+    const Point2f u2(rng.nextFloat(), rng.nextFloat());
+    const EmitterSample es = emitters.sampleArea(uSel, u2);
+    const Vector3f toLight = es.p - sp.hit.p;
+    const float dist2 = toLight.squaredNorm();
+    if (!(dist2 > 0.0f && es.pdfArea > 0.0f)) return Color3f::Zero();
+    const Vector3f wi = toLight / std::sqrt(dist2);
+    const float cosLight = -es.n.dot(wi);
+    float pdfBsdf = 0.0f;
+    const Color3f f = cosLight > 0.0f ? sp.bsdfCosPdf(wi, pdfBsdf) : Color3f::Zero();
+    if (!(f > 0.0f).any()) return Color3f::Zero();
+    const float pdfLight = areaToSolidAngle(es.pdfArea, dist2, cosLight);
+    const float w = mis ? powerHeuristic(float(n) * pdfLight, pdfBsdf) : 1.0f;
+    if (!visible(accel, sp, offsetRayOrigin(es.p, es.n, accel.sceneScale()), rays)) return Color3f::Zero();
+    return f * es.radiance * (w / (float(n) * pdfLight));
+}
+
+Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, int lightSamples, PCG32 &rng, RayCounters &rays) {
     Color3f L = Color3f::Zero();
-    const float scale = accel.sceneScale();
-    if (emitters.hasArea()) {
-        const float uSel = rng.nextFloat();
-        const Point2f u2(rng.nextFloat(), rng.nextFloat());
-        const EmitterSample es = emitters.sampleArea(uSel, u2);
-        const Vector3f toLight = es.p - sp.hit.p;
-        const float dist2 = toLight.squaredNorm();
-        if (dist2 > 0.0f && es.pdfArea > 0.0f) {
-            const Vector3f wi = toLight / std::sqrt(dist2);
-            const float cosLight = -es.n.dot(wi);
-            float pdfBsdf = 0.0f;
-            const Color3f f = cosLight > 0.0f ? sp.bsdfCosPdf(wi, pdfBsdf) : Color3f::Zero();
-            if ((f > 0.0f).any()) {
-                const float pdfLight = areaToSolidAngle(es.pdfArea, dist2, cosLight);
-                const float w = mis ? powerHeuristic(pdfLight, pdfBsdf) : 1.0f;
-                const Point3f target = offsetRayOrigin(es.p, es.n, scale);
-                if (visible(accel, sp, target, rays)) L += f * es.radiance * (w / pdfLight);
-            }
-        }
-    }
+    if (emitters.hasArea())
+        for (int i = 0; i < lightSamples; ++i) L += areaLightSample(accel, emitters, sp, mis, lightSamples, rng, rays);
     for (const PointLightState &pl : emitters.pointLights()) {
         const Vector3f toLight = pl.position - sp.hit.p;
         const float dist2 = toLight.squaredNorm();

@@ -44,9 +44,9 @@ inline float powerHeuristic(float pdfA, float pdfB) {
 /// emitting normal makes cosine cosLight with the direction toward the shading point.
 inline float areaToSolidAngle(float pdfArea, float dist2, float cosLight) { return cosLight > 0.0f ? pdfArea * dist2 / cosLight : 0.0f; }
 
-/// Reflected direct light at a non-emitter point: one sample of an area
-/// emitter (chosen by area x luminance), weighted by the power heuristic
-/// against BSDF sampling when `mis`, plus every point light; a shadow ray each.
-Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, PCG32 &rng, RayCounters &rays);
+/// Reflected direct light at a non-emitter point: lightSamples samples of the
+/// area emitters (chosen by area x luminance), weighted by the power heuristic
+/// against one BSDF sample when `mis`, plus every point light; a shadow ray each.
+Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, int lightSamples, PCG32 &rng, RayCounters &rays);
 
 } // namespace trc

@@ -272,3 +272,14 @@ TEST_CASE("diffuse mode is scale-invariant", "[irradiance][scale]") {
         CHECK(rel <= 1e-3);
     }
 }
+
+TEST_CASE("diffuse mode gives finite, non-negative pixels on every shipped scene", "[irradiance][hard]") {
+    for (const auto &e : std::filesystem::directory_iterator(test::sourcePath("scenes"))) {
+        if (e.path().extension() != ".json") continue;
+        INFO(e.path().string());
+        const Scene scene = loadScene(e.path().string());
+        const FrameResult fr = renderDiffuse(scene, 2, 24, 1, 2);
+        CHECK(fr.invalidSamples == 0);
+        for (const Color3f &c : fr.image.pixels) REQUIRE((isFinite(c) && (c >= 0.0f).all()));
+    }
+}

@@ -139,3 +139,21 @@ TEST_CASE("MIS on and off agree in expectation on the glossy Cornell box", "[pt]
     CHECK(std::abs(d.mean) < 4.0 * d.stdErr);
     CHECK(d.stdErr < 0.02 * m.mean);
 }
+
+TEST_CASE("several light samples per vertex keep the furnace's expectation", "[pt][furnace]") {
+    const float a = 0.6f, r = 0.2f;
+    const Scene scene = parseScene(furnaceScene(a, r), "furnace.json");
+    RenderThreads threads(2);
+    Accel accel(scene);
+    RenderSettings rs;
+    rs.width = rs.height = 24;
+    rs.spp = 32;
+    rs.pt.bounces = 6;
+    rs.pt.lightSamples = 4;
+    const PixelStats s = pixelStats(renderFrame(accel, 0, rs, nullptr).image);
+    double expected = 0.0, q = a * (1.0 - r * r);
+    for (int k = 0; k <= rs.pt.bounces; ++k) expected += a * r * r * std::pow(q, k);
+    INFO("mean " << s.mean << " +- " << s.stdErr << ", expected " << expected);
+    CHECK(std::abs(s.mean - expected) < 4.0 * s.stdErr);
+    CHECK(s.stdErr < 0.01 * expected);
+}

@@ -1,6 +1,5 @@
 #include "brdf/ggx.h"
 
-#include "core/sampling.h"
 
 namespace trc {
 
@@ -20,11 +19,6 @@ float GGX::smithG1(const Vector3f &v) const {
     return 2.0f / (1.0f + std::sqrt(1.0f + alpha_ * alpha_ * tan2));
 }
 
-Color3f GGX::eval(const Vector3f &wi, const Vector3f &wo) const {
-    float unused;
-    return evalPdf(wi, wo, unused);
-}
-
 Color3f GGX::evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const {
     pdfOut = 0.0f;
     if (!bothAbove(wi, wo)) return Color3f::Zero();
@@ -32,7 +26,7 @@ Color3f GGX::evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) cons
     const float d = distribution(h), g1o = smithG1(wo);
     // Visible-normal density D_wo(h) = G1(wo) max(0, wo.h) D(h) / cos(theta_o) (Heitz 2018, eq. 2),
     // times the reflection Jacobian 1 / (4 wo.h).
-    pdfOut = (1.0f - pSpecular_) * wi.z() * kInvPi + pSpecular_ * g1o * d / (4.0f * wo.z());
+    pdfOut = mixturePdf(wi, g1o * d / (4.0f * wo.z()));
     return diffuse_ * kInvPi + specular_ * (d * smithG1(wi) * g1o / (4.0f * wi.z() * wo.z()));
 }
 
@@ -49,17 +43,9 @@ Vector3f GGX::sampleVisibleNormal(const Vector3f &wo, const Point2f &u) const {
     return Vector3f(alpha_ * nh.x(), alpha_ * nh.y(), std::max(1e-6f, nh.z())).normalized();
 }
 
-BsdfSample GGX::sample(const Vector3f &wo, const Point2f &u, float uLobe) const {
-    if (wo.z() <= 0.0f) return BsdfSample();
-    if (uLobe >= pSpecular_) return finishSample(*this, squareToCosineHemisphere(u), wo);
+Vector3f GGX::sampleSpecular(const Vector3f &wo, const Point2f &u) const {
     const Vector3f h = sampleVisibleNormal(wo, u);
-    return finishSample(*this, (2.0f * wo.dot(h) * h - wo).normalized(), wo);
-}
-
-float GGX::pdf(const Vector3f &wi, const Vector3f &wo) const {
-    float p;
-    evalPdf(wi, wo, p);
-    return p;
+    return (2.0f * wo.dot(h) * h - wo).normalized();
 }
 
 } // namespace trc

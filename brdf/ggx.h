@@ -12,20 +12,14 @@
 // of visible normals (Heitz 2018), chosen in proportion to the lobes' luminances.
 #pragma once
 
-#include "brdf/bsdf.h"
+#include "brdf/diffuse_specular.h"
 
 namespace trc {
 
-class GGX final : public Bsdf {
+class GGX final : public DiffuseSpecularBsdf {
 public:
-    GGX(const Color3f &diffuse, const Color3f &specular, float alpha)
-        : diffuse_(diffuse), specular_(specular), alpha_(alpha), pSpecular_(specularLobeProbability(diffuse, specular)) {}
-    Color3f eval(const Vector3f &wi, const Vector3f &wo) const override;
-    BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const override;
-    float pdf(const Vector3f &wi, const Vector3f &wo) const override;
+    GGX(const Color3f &diffuse, const Color3f &specular, float alpha) : DiffuseSpecularBsdf(diffuse, specular), alpha_(alpha) {}
     Color3f evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const override;
-    Color3f diffuseReflectance() const override { return diffuse_; }
-    bool isGlossy() const override { return (specular_ > 0.0f).any(); }
     float alpha() const { return alpha_; }
 
     /// Trowbridge-Reitz normal distribution D(h) (Walter et al. 2007, eq. 33).
@@ -36,8 +30,8 @@ public:
     Vector3f sampleVisibleNormal(const Vector3f &wo, const Point2f &u) const;
 
 private:
-    Color3f diffuse_, specular_;
-    float alpha_, pSpecular_;
+    Vector3f sampleSpecular(const Vector3f &wo, const Point2f &u) const override;
+    float alpha_;
 };
 
 } // namespace trc

@@ -1,7 +1,6 @@
 #include "brdf/phong.h"
 
 #include "core/frame.h"
-#include "core/sampling.h"
 
 namespace trc {
 
@@ -10,35 +9,22 @@ static Vector3f mirror(const Vector3f &wo) { return Vector3f(-wo.x(), -wo.y(), w
 /// cos^e(alpha) for cos(alpha) = c, computed in log space so e up to 1e5 stays exact.
 static float cosPower(float c, float e) { return c > 0.0f ? std::exp(e * std::log(c)) : 0.0f; }
 
-Color3f Phong::eval(const Vector3f &wi, const Vector3f &wo) const {
-    float unused;
-    return evalPdf(wi, wo, unused);
-}
-
 Color3f Phong::evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const {
     pdfOut = 0.0f;
     if (!bothAbove(wi, wo)) return Color3f::Zero();
     const float c = cosPower(wi.dot(mirror(wo)), exponent_) * (0.5f * kInvPi);
-    // Sampling density: cos(theta)/pi mixed with (e+1)/(2 pi) cos^e(alpha).
-    pdfOut = (1.0f - pSpecular_) * wi.z() * kInvPi + pSpecular_ * (exponent_ + 1.0f) * c;
+    // Sampling density of the lobe: (e+1)/(2 pi) cos^e(alpha).
+    pdfOut = mixturePdf(wi, (exponent_ + 1.0f) * c);
     // Lafortune & Willems 1994, normalized modified Phong: (e+2)/(2 pi) cos^e(alpha).
     return diffuse_ * kInvPi + specular_ * ((exponent_ + 2.0f) * c);
 }
 
-BsdfSample Phong::sample(const Vector3f &wo, const Point2f &u, float uLobe) const {
-    if (wo.z() <= 0.0f) return BsdfSample();
-    if (uLobe >= pSpecular_) return finishSample(*this, squareToCosineHemisphere(u), wo);
+Vector3f Phong::sampleSpecular(const Vector3f &wo, const Point2f &u) const {
     // cos(alpha) = u^(1/(e+1)) has density (e+1)/(2 pi) cos^e(alpha) about the mirror direction.
     const float cosA = std::exp(std::log(std::max(u.x(), 1e-30f)) / (exponent_ + 1.0f));
     const float sinA = safeSqrt(1.0f - cosA * cosA), phi = 2.0f * kPi * u.y();
     const Frame lobe(mirror(wo));
-    return finishSample(*this, lobe.toWorld(Vector3f(sinA * std::cos(phi), sinA * std::sin(phi), cosA)).normalized(), wo);
-}
-
-float Phong::pdf(const Vector3f &wi, const Vector3f &wo) const {
-    float p;
-    evalPdf(wi, wo, p);
-    return p;
+    return lobe.toWorld(Vector3f(sinA * std::cos(phi), sinA * std::sin(phi), cosA)).normalized();
 }
 
 } // namespace trc

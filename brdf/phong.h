@@ -11,25 +11,19 @@
 // about the mirror direction, chosen in proportion to the lobes' luminances.
 #pragma once
 
-#include "brdf/bsdf.h"
+#include "brdf/diffuse_specular.h"
 
 namespace trc {
 
-class Phong final : public Bsdf {
+class Phong final : public DiffuseSpecularBsdf {
 public:
-    Phong(const Color3f &diffuse, const Color3f &specular, float exponent)
-        : diffuse_(diffuse), specular_(specular), exponent_(exponent), pSpecular_(specularLobeProbability(diffuse, specular)) {}
-    Color3f eval(const Vector3f &wi, const Vector3f &wo) const override;
-    BsdfSample sample(const Vector3f &wo, const Point2f &u, float uLobe) const override;
-    float pdf(const Vector3f &wi, const Vector3f &wo) const override;
+    Phong(const Color3f &diffuse, const Color3f &specular, float exponent) : DiffuseSpecularBsdf(diffuse, specular), exponent_(exponent) {}
     Color3f evalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut) const override;
-    Color3f diffuseReflectance() const override { return diffuse_; }
-    bool isGlossy() const override { return (specular_ > 0.0f).any(); }
     float exponent() const { return exponent_; }
 
 private:
-    Color3f diffuse_, specular_;
-    float exponent_, pSpecular_;
+    Vector3f sampleSpecular(const Vector3f &wo, const Point2f &u) const override;
+    float exponent_;
 };
 
 } // namespace trc

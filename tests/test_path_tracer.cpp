@@ -3,8 +3,7 @@
 // on/off agreeing in expectation. Each compares a mean over independent pixel
 // estimates with the expected value within 4 standard errors, and checks the
 // standard error is small enough for the comparison to mean something.
-#include "core/renderer.h"
-#include "core/threads.h"
+#include "render_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -34,17 +33,9 @@ PixelStats pixelStats(const Image &im, const Image *minus = nullptr) {
 }
 
 Image renderScene(const std::string &json, int w, int h, int spp, int bounces, bool mis, uint64_t seed = 1) {
-    const Scene scene = parseScene(json, "analytic.json");
-    RenderThreads threads(2);
-    Accel accel(scene);
-    RenderSettings rs;
-    rs.width = w;
-    rs.height = h;
-    rs.spp = spp;
-    rs.seed = seed;
-    rs.pt.bounces = bounces;
+    RenderSettings rs = test::smallSettings(w, h, spp, bounces, seed);
     rs.pt.mis = mis;
-    return renderFrame(accel, 0, rs, nullptr).image;
+    return test::renderPt(parseScene(json, "analytic.json"), rs);
 }
 
 std::string furnaceScene(float albedo, float emitterRadius) {
@@ -124,16 +115,11 @@ TEST_CASE("MIS on and off agree in expectation on the glossy Cornell box", "[pt]
     }
     // Relative OBJ paths resolve against the scene path given to parseScene.
     const Scene scene = parseScene(json, TRC_SOURCE_DIR "/scenes/cornell-box.json");
-    RenderThreads threads(2);
-    Accel accel(scene);
-    RenderSettings rs;
-    rs.width = rs.height = 24;
-    rs.spp = 64;
-    rs.pt.bounces = 2;
-    const Image on = renderFrame(accel, 0, rs, nullptr).image;
+    RenderSettings rs = test::smallSettings(24, 24, 64, 2);
+    const Image on = test::renderPt(scene, rs);
     rs.pt.mis = false;
     rs.seed = 7;
-    const Image off = renderFrame(accel, 0, rs, nullptr).image;
+    const Image off = test::renderPt(scene, rs);
     const PixelStats d = pixelStats(on, &off), m = pixelStats(on);
     INFO("mean difference " << d.mean << " +- " << d.stdErr << " of " << m.mean);
     CHECK(std::abs(d.mean) < 4.0 * d.stdErr);
@@ -142,15 +128,9 @@ TEST_CASE("MIS on and off agree in expectation on the glossy Cornell box", "[pt]
 
 TEST_CASE("several light samples per vertex keep the furnace's expectation", "[pt][furnace]") {
     const float a = 0.6f, r = 0.2f;
-    const Scene scene = parseScene(furnaceScene(a, r), "furnace.json");
-    RenderThreads threads(2);
-    Accel accel(scene);
-    RenderSettings rs;
-    rs.width = rs.height = 24;
-    rs.spp = 32;
-    rs.pt.bounces = 6;
+    RenderSettings rs = test::smallSettings(24, 24, 32, 6);
     rs.pt.lightSamples = 4;
-    const PixelStats s = pixelStats(renderFrame(accel, 0, rs, nullptr).image);
+    const PixelStats s = pixelStats(test::renderPt(parseScene(furnaceScene(a, r), "furnace.json"), rs));
     double expected = 0.0, q = a * (1.0 - r * r);
     for (int k = 0; k <= rs.pt.bounces; ++k) expected += a * r * r * std::pow(q, k);
     INFO("mean " << s.mean << " +- " << s.stdErr << ", expected " << expected);

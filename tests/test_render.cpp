@@ -1,5 +1,4 @@
-#include "core/renderer.h"
-#include "core/threads.h"
+#include "render_util.h"
 #include "test_util.h"
 
 #include <catch2/catch.hpp>
@@ -7,15 +6,7 @@
 using namespace trc;
 
 static Image render(const Scene &scene, int threads, uint64_t seed = 0, int spp = 4, int bounces = 2) {
-    RenderThreads t(threads);
-    Accel accel(scene);
-    RenderSettings rs;
-    rs.width = 40;
-    rs.height = 30;
-    rs.spp = spp;
-    rs.seed = seed;
-    rs.pt.bounces = bounces;
-    return renderFrame(accel, 0, rs, nullptr).image;
+    return test::renderPt(scene, test::smallSettings(40, 30, spp, bounces, seed), threads);
 }
 
 TEST_CASE("identical pixels with 1 and 2 threads and across runs", "[render]") {
@@ -50,13 +41,7 @@ TEST_CASE("direct light from a point light matches the analytic value", "[render
       "objects": [{"name": "floor", "quad": {"origin": [-10, 0, 10], "edge_u": [20, 0, 0], "edge_v": [0, 0, -20]}, "material": "d"}],
       "lights": [{"type": "point", "position": [0, 2, 0], "intensity": [3, 3, 3]}]})",
                                    "point.json");
-    RenderThreads t(2);
-    Accel accel(scene);
-    RenderSettings rs;
-    rs.width = rs.height = 9;
-    rs.spp = 1;
-    rs.pt.bounces = 0;
-    const Image im = renderFrame(accel, 0, rs, nullptr).image;
+    const Image im = test::renderPt(scene, test::smallSettings(9, 9, 1, 0));
     // The centre pixel looks straight down at (0.3, 0, 0.2).
     const Vector3f x(0.3f, 0.0f, 0.2f), toLight = Vector3f(0, 2, 0) - x;
     const float r2 = toLight.squaredNorm(), cosT = toLight.normalized().y();

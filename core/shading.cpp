@@ -36,10 +36,10 @@ static bool visible(const Accel &accel, const ShadingPoint &sp, const Point3f &t
     const float scale = accel.sceneScale();
     const Point3f o = sp.spawnOrigin(target - sp.hit.p, scale);
     const Vector3f d = target - o;
-    const float dist = d.norm();
-    if (!(dist > 0.0f)) return false;
+    if (!(d.squaredNorm() > 0.0f)) return false;
     ++rays.shadow;
-    return !accel.occluded(Ray(o, d / dist, dist * (1.0f - 1e-5f)));
+    // Unnormalized direction: the segment is t in (0, 1), no square root needed.
+    return !accel.occluded(Ray(o, d, 1.0f - 1e-5f));
 }
 
 /// One light-sampling estimate of an area emitter's reflected light, of n taken

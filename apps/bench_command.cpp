@@ -15,6 +15,7 @@ const std::vector<std::pair<std::string, BenchFn>> &benchTable() {
     static const std::vector<std::pair<std::string, BenchFn>> table = {
         {"sh", benchSh}, // SH rotation and basis evaluation
         {"pt", benchPt}, // pt rays/s against raw Embree
+        {"cache", benchCache}, // irradiance cache lookups: octree against brute force
     };
     return table;
 }

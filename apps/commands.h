@@ -15,5 +15,6 @@ int compareCommand(const std::vector<std::string> &args);
 int benchCommand(const std::vector<std::string> &args);
 int benchSh(const std::vector<std::string> &args);
 int benchPt(const std::vector<std::string> &args);
+int benchCache(const std::vector<std::string> &args);
 
 } // namespace trc

@@ -61,6 +61,7 @@ static nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
             {"pixels_needing_record", s.pixels ? double(s.recordsCreated) / double(s.pixels) : 0.0},
             {"seconds_records", s.secondsRecords},
             {"seconds_shading", s.secondsShading},
+            {"thread_seconds_lookups", s.threadSecondsLookups},
             {"record_rays", {{"camera", s.recordRays.camera}, {"shadow", s.recordRays.shadow}, {"indirect", s.recordRays.indirect}}}};
 }
 

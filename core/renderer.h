@@ -28,10 +28,12 @@ struct LookupCounters {
     uint64_t lookups = 0;       ///< interpolations asked of a cache
     uint64_t recordsUsed = 0;   ///< records that contributed, summed over lookups
     uint64_t fallbacks = 0;     ///< lookups that found no usable record
+    double seconds = 0.0;       ///< time inside lookups, summed over threads
     LookupCounters &operator+=(const LookupCounters &o) {
         lookups += o.lookups;
         recordsUsed += o.recordsUsed;
         fallbacks += o.fallbacks;
+        seconds += o.seconds;
         return *this;
     }
 };

@@ -98,7 +98,9 @@ FrameResult renderDiffuseFrame(Accel &accel, int frame, const RenderSettings &rs
         if (!indirect || sp.material->isEmitter()) return L;
         const Color3f albedo = sp.material->bsdf->diffuseReflectance();
         if (!(albedo > 0.0f).any()) return L;
+        const auto tLookup = std::chrono::steady_clock::now();
         const Interpolation in = cache.interpolate(hit.p, sp.frame.n);
+        lookups.seconds += secondsSince(tLookup);
         ++lookups.lookups;
         lookups.recordsUsed += uint64_t(in.records);
         if (in.weightSum > 0.0f) return Color3f(L + albedo * kInvPi * in.E);
@@ -119,6 +121,7 @@ FrameResult renderDiffuseFrame(Accel &accel, int frame, const RenderSettings &rs
     stats.lookups = result.lookups.lookups;
     stats.recordsPerLookupSum = result.lookups.recordsUsed;
     stats.fallbacks = result.lookups.fallbacks;
+    stats.threadSecondsLookups = result.lookups.seconds;
     if (recordsOut) *recordsOut = cache.records();
     return result;
 }

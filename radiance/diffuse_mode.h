@@ -26,6 +26,7 @@ struct CacheFrameStats {
     uint64_t fallbacks = 0;            ///< samples with no usable record (path traced instead)
     uint64_t pixels = 0;
     double secondsRecords = 0.0, secondsShading = 0.0;
+    double threadSecondsLookups = 0.0; ///< time in cache lookups during shading, summed over threads
     RayCounters recordRays;            ///< rays traced for records (part of the frame's rays)
 };
 

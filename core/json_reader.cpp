@@ -115,11 +115,12 @@ Color3f JsonReader::color(const std::string &key, const Color3f &def) const {
 nlohmann::json parseJsonText(const std::string &text, const std::string &file) {
     try {
         return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error &e) {
+    } catch (const nlohmann::json::exception &e) {
         // nlohmann's message reads "[json.exception.parse_error.101] parse error at line L, column C: ..."
+        // (or out_of_range.406 "number overflow parsing '2E2222'"): drop the bracketed id.
         std::string msg = e.what();
-        const size_t at = msg.find("parse error");
-        throw InputError(file + ": invalid JSON: " + (at == std::string::npos ? msg : msg.substr(at)));
+        const size_t close = msg.find("] ");
+        throw InputError(file + ": invalid JSON: " + (close == std::string::npos ? msg : msg.substr(close + 2)));
     }
 }
 

@@ -50,6 +50,13 @@ TEST_CASE("invalid JSON names the line", "[bad-input]") {
     CHECK(contains(msg, "line 3"));
 }
 
+TEST_CASE("a number too large for a double is invalid JSON (found by fuzz_scene)", "[bad-input]") {
+    test::TempDir dir;
+    const std::string msg = errorFor(dir, R"({"frames": 2E2222})");
+    CHECK(contains(msg, "invalid JSON"));
+    CHECK(contains(msg, "number overflow"));
+}
+
 TEST_CASE("truncated JSON", "[bad-input]") {
     test::TempDir dir;
     const std::string full = sceneWith("", "");

@@ -1,7 +1,10 @@
 #include "apps/commands.h"
 #include "apps/options.h"
 
+#include "radiance/cache_plan.h"
 #include "radiance/effects.h"
+
+#include "core/error.h"
 
 #include <iostream>
 #include <map>
@@ -10,15 +13,19 @@ namespace trc {
 
 static const CommandSpec &infoSpec() {
     static const CommandSpec spec{"info",
-                                  "SCENE.json [--json]",
-                                  "Describes a scene: objects, materials, lights, frames, and the effects it calls for\n"
-                                  "(glossy materials, what moves, emitters), which decide what trc simulates.",
-                                  {{"json", "", "", "print JSON instead of text"}},
+                                  "SCENE.json [--json] [--sh-order N] [--sh-tolerance T]",
+                                  "Describes a scene: objects, materials, lights, frames, the effects it calls for\n"
+                                  "(glossy materials, what moves, emitters), and the cache plan: per material,\n"
+                                  "irradiance records, radiance records of the lowest SH order within the band-limit\n"
+                                  "tolerance, or per-pixel sampling of its glossy term.",
+                                  {{"json", "", "", "print JSON instead of text"},
+                                   {"sh-order", "N", "20", "highest SH order radiance records may use (1..30)"},
+                                   {"sh-tolerance", "T", "0.05", "largest band-limit error a radiance record may leave"}},
                                   1};
     return spec;
 }
 
-static nlohmann::json describe(const Scene &scene) {
+static nlohmann::json describe(const Scene &scene, const std::vector<MaterialPlan> &plan) {
     nlohmann::json objects = nlohmann::json::array();
     for (const Object &o : scene.objects) {
         std::vector<std::string> mats;
@@ -49,13 +56,25 @@ static nlohmann::json describe(const Scene &scene) {
             {"objects", objects},
             {"materials", byType},
             {"lights", lights},
-            {"effects", analyzeEffects(scene).toJson()}};
+            {"effects", analyzeEffects(scene).toJson()},
+            {"cache_plan", planToJson(plan)}};
 }
 
 static std::string joined(const std::vector<std::string> &v) {
     std::string s;
     for (const std::string &x : v) s += (s.empty() ? "" : ", ") + x;
     return s.empty() ? "none" : s;
+}
+
+static void printPlan(const std::vector<MaterialPlan> &plan, const PlanSettings &settings) {
+    std::cout << "\ncache plan (radiance mode, --sh-order " << settings.maxOrder << ", band-limit tolerance " << settings.tolerance * 100.0 << "%):\n";
+    for (const MaterialPlan &p : plan) {
+        std::cout << "  " << p.material << ": ";
+        if (p.kind == CacheKind::Irradiance) std::cout << "irradiance records (diffuse)\n";
+        if (p.kind == CacheKind::Radiance) std::cout << "radiance records, order " << p.order << " (band-limit error " << p.bandLimitError * 100.0 << "%)\n";
+        if (p.kind == CacheKind::Sampled)
+            std::cout << "glossy term sampled per pixel (band-limit error " << p.bandLimitError * 100.0 << "% at order " << p.order << "), diffuse term from irradiance records\n";
+    }
 }
 
 static void printText(const Scene &scene, const nlohmann::json &d) {
@@ -87,11 +106,20 @@ int infoCommand(const std::vector<std::string> &argv) {
     if (printHelpIfAsked(infoSpec(), args)) return 0;
     const Scene scene = loadScene(args.positionals[0]);
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
-    const nlohmann::json d = describe(scene);
-    if (args.has("json"))
+    PlanSettings settings;
+    if (auto v = args.get("sh-order")) settings.maxOrder = parseInt(*v, "trc info: --sh-order", 1, 30);
+    if (auto v = args.get("sh-tolerance")) {
+        settings.tolerance = parseFloat(*v, "trc info: --sh-tolerance");
+        if (!(settings.tolerance > 0.0 && settings.tolerance < 1.0)) throw InputError("trc info: --sh-tolerance: must be in (0, 1) (got '" + *v + "')");
+    }
+    const std::vector<MaterialPlan> plan = planMaterials(scene, settings);
+    const nlohmann::json d = describe(scene, plan);
+    if (args.has("json")) {
         std::cout << d.dump(2) << "\n";
-    else
+    } else {
         printText(scene, d);
+        printPlan(plan, settings);
+    }
     return 0;
 }
 

@@ -5,6 +5,7 @@
 #include "radiance/diffuse_mode.h"
 #include "radiance/irradiance_cache.h"
 #include "radiance/weights.h"
+#include "render_util.h"
 #include "test_util.h"
 
 #include <catch2/catch.hpp>
@@ -193,13 +194,6 @@ FrameResult renderDiffuse(const Scene &scene, int threads, int size, int spp, in
     return renderDiffuseFrame(accel, 0, rs, ds, nullptr, stats, records);
 }
 
-std::string slurp(const std::string &path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 } // namespace
 
 TEST_CASE("diffuse mode is bit-identical with 1 and 2 threads", "[irradiance][determinism]") {
@@ -246,28 +240,10 @@ TEST_CASE("diffuse mode in the furnace matches the geometric series", "[irradian
 }
 
 TEST_CASE("diffuse mode is scale-invariant", "[irradiance][scale]") {
-    const std::string path = test::sourcePath("scenes/cornell-box.json");
-    const nlohmann::json base = nlohmann::json::parse(slurp(path));
-    auto scaled = [&](float s) {
-        nlohmann::json j = base;
-        for (auto &o : j["objects"]) {
-            if (o.contains("mesh")) o["mesh"] = test::sourcePath("scenes/") + o["mesh"].get<std::string>();
-            o["keys"] = nlohmann::json::array({{{"frame", 0}, {"scale", s}}});
-        }
-        for (auto &k : j["camera"]["keys"])
-            for (const char *f : {"eye", "target"})
-                for (auto &v : k[f]) v = v.get<float>() * s;
-        return parseScene(j.dump(), "scaled.json");
-    };
-    const FrameResult unit = renderDiffuse(scaled(1.0f), 2, 32, 2, 2);
+    const std::string path = test::sourcePath("scenes/cornell-box.json"), meshes = test::sourcePath("scenes/");
+    const FrameResult unit = renderDiffuse(test::scaledScene(path, meshes, 1.0f), 2, 32, 2, 2);
     for (float s : {1e-3f, 1e4f}) {
-        const FrameResult other = renderDiffuse(scaled(s), 2, 32, 2, 2);
-        double rel = 0.0;
-        for (size_t i = 0; i < unit.image.pixels.size(); ++i) {
-            const double a = luminance(other.image.pixels[i]), b = luminance(unit.image.pixels[i]);
-            rel += (a - b) * (a - b) / (b * b + 0.01);
-        }
-        rel /= double(unit.image.pixels.size());
+        const double rel = test::relMse(renderDiffuse(test::scaledScene(path, meshes, s), 2, 32, 2, 2).image, unit.image);
         INFO("scale " << s << ": relMSE " << rel);
         CHECK(rel <= 1e-3);
     }

@@ -23,6 +23,17 @@ TEST_CASE("identical pixels with 1 and 2 threads and across runs", "[render]") {
     CHECK(differing > a.pixels.size() / 2);
 }
 
+TEST_CASE("pt is scale-invariant: the Cornell box at 1e-3 and 1e4 units", "[render][scale]") {
+    const std::string path = test::sourcePath("scenes/cornell-box.json"), meshes = test::sourcePath("scenes/");
+    const RenderSettings rs = test::smallSettings(32, 32, 4, 2);
+    const Image unit = test::renderPt(test::scaledScene(path, meshes, 1.0f), rs);
+    for (float s : {1e-3f, 1e4f}) {
+        const double rel = test::relMse(test::renderPt(test::scaledScene(path, meshes, s), rs), unit);
+        INFO("scale " << s << ": relMSE " << rel);
+        CHECK(rel <= 1e-3);
+    }
+}
+
 TEST_CASE("the strata grid uses exactly spp strata", "[render]") {
     for (int n : {1, 2, 4, 7, 12, 16, 64}) {
         int sx, sy;

@@ -55,13 +55,13 @@ static nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
     return {{"records_created", s.recordsCreated},
             {"records_alive", s.recordsCreated},
             {"records_gathered", s.candidatesComputed},
-            {"lookups", s.lookups},
-            {"mean_records_per_lookup", s.lookups ? double(s.recordsPerLookupSum) / double(s.lookups) : 0.0},
-            {"lookup_fallbacks", s.fallbacks},
+            {"lookups", s.lookups.lookups},
+            {"mean_records_per_lookup", s.lookups.lookups ? double(s.lookups.recordsUsed) / double(s.lookups.lookups) : 0.0},
+            {"lookup_fallbacks", s.lookups.fallbacks},
             {"pixels_needing_record", s.pixels ? double(s.recordsCreated) / double(s.pixels) : 0.0},
             {"seconds_records", s.secondsRecords},
             {"seconds_shading", s.secondsShading},
-            {"thread_seconds_lookups", s.threadSecondsLookups},
+            {"thread_seconds_lookups", s.lookups.seconds},
             {"record_rays", {{"camera", s.recordRays.camera}, {"shadow", s.recordRays.shadow}, {"indirect", s.recordRays.indirect}}}};
 }
 

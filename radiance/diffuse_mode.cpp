@@ -118,10 +118,7 @@ FrameResult renderDiffuseFrame(Accel &accel, int frame, const RenderSettings &rs
     stats.secondsShading = secondsSince(t1);
     stats.pixels = uint64_t(rs.width) * uint64_t(rs.height);
     result.rays += stats.recordRays;
-    stats.lookups = result.lookups.lookups;
-    stats.recordsPerLookupSum = result.lookups.recordsUsed;
-    stats.fallbacks = result.lookups.fallbacks;
-    stats.threadSecondsLookups = result.lookups.seconds;
+    stats.lookups = result.lookups;
     if (recordsOut) *recordsOut = cache.records();
     return result;
 }

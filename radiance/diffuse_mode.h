@@ -21,12 +21,9 @@ struct DiffuseModeSettings {
 struct CacheFrameStats {
     uint64_t recordsCreated = 0;
     uint64_t candidatesComputed = 0;   ///< records gathered, including those a pass then found redundant
-    uint64_t lookups = 0;
-    uint64_t recordsPerLookupSum = 0;  ///< sum over lookups of the records that contributed
-    uint64_t fallbacks = 0;            ///< samples with no usable record (path traced instead)
+    LookupCounters lookups;            ///< of the shading pass (fallbacks: samples path traced instead)
     uint64_t pixels = 0;
     double secondsRecords = 0.0, secondsShading = 0.0;
-    double threadSecondsLookups = 0.0; ///< time in cache lookups during shading, summed over threads
     RayCounters recordRays;            ///< rays traced for records (part of the frame's rays)
 };
 

@@ -42,7 +42,7 @@ int benchCache(const std::vector<std::string> &argv) {
     std::printf("%10s %16s %16s %12s\n", "records", "octree ns", "brute ns", "mean used");
     for (int count : {1000, 10000, 100000}) {
         PCG32 rng(uint64_t(count), 5);
-        IrradianceCacheSettings settings;
+        CacheSettings settings;
         IrradianceCache cache(Eigen::AlignedBox3f(Point3f::Zero(), Point3f::Ones()), settings);
         for (int i = 0; i < count; ++i) {
             IrradianceRecord r;

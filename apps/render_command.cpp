@@ -55,13 +55,13 @@ static nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
     return {{"records_created", s.recordsCreated},
             {"records_alive", s.recordsCreated},
             {"records_gathered", s.candidatesComputed},
-            {"lookups", s.lookups.lookups},
-            {"mean_records_per_lookup", s.lookups.lookups ? double(s.lookups.recordsUsed) / double(s.lookups.lookups) : 0.0},
-            {"lookup_fallbacks", s.lookups.fallbacks},
+            {"lookups", s.lookups.irradiance.lookups},
+            {"mean_records_per_lookup", s.lookups.irradiance.lookups ? double(s.lookups.irradiance.recordsUsed) / double(s.lookups.irradiance.lookups) : 0.0},
+            {"lookup_fallbacks", s.lookups.irradiance.fallbacks},
             {"pixels_needing_record", s.pixels ? double(s.recordsCreated) / double(s.pixels) : 0.0},
             {"seconds_records", s.secondsRecords},
             {"seconds_shading", s.secondsShading},
-            {"thread_seconds_lookups", s.lookups.seconds},
+            {"thread_seconds_lookups", s.lookups.irradiance.seconds},
             {"record_rays", {{"camera", s.recordRays.camera}, {"shadow", s.recordRays.shadow}, {"indirect", s.recordRays.indirect}}}};
 }
 

@@ -23,17 +23,36 @@ struct RenderSettings {
     PathTracerSettings pt;
 };
 
-/// Cache lookups made while shading (zero in pt mode).
-struct LookupCounters {
-    uint64_t lookups = 0;       ///< interpolations asked of a cache
+/// Lookups of one cache made while shading.
+struct CacheLookups {
+    uint64_t lookups = 0;       ///< interpolations asked of the cache
     uint64_t recordsUsed = 0;   ///< records that contributed, summed over lookups
     uint64_t fallbacks = 0;     ///< lookups that found no usable record
     double seconds = 0.0;       ///< time inside lookups, summed over threads
-    LookupCounters &operator+=(const LookupCounters &o) {
+    CacheLookups &operator+=(const CacheLookups &o) {
         lookups += o.lookups;
         recordsUsed += o.recordsUsed;
         fallbacks += o.fallbacks;
         seconds += o.seconds;
+        return *this;
+    }
+};
+
+/// What the cache modes count while shading (all zero in pt mode).
+struct LookupCounters {
+    CacheLookups irradiance, radiance;
+    uint64_t rotations = 0;          ///< SH rotations of interpolated radiance into a shading frame
+    double rotationSeconds = 0.0;    ///< time in those rotations, summed over threads
+    /// Camera-ray samples by shading path: irradiance records, radiance records, glossy term sampled.
+    uint64_t samplesIrradiance = 0, samplesRadiance = 0, samplesSampled = 0;
+    LookupCounters &operator+=(const LookupCounters &o) {
+        irradiance += o.irradiance;
+        radiance += o.radiance;
+        rotations += o.rotations;
+        rotationSeconds += o.rotationSeconds;
+        samplesIrradiance += o.samplesIrradiance;
+        samplesRadiance += o.samplesRadiance;
+        samplesSampled += o.samplesSampled;
         return *this;
     }
 };

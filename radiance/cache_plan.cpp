@@ -25,6 +25,7 @@ std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &
         if (mat.isEmitter()) continue;
         MaterialPlan mp;
         mp.material = mat.name;
+        mp.materialIndex = m;
         if (mat.bsdf->isGlossy()) {
             const std::vector<double> err = worstBandLimitErrors(*mat.bsdf, settings.maxOrder, settings.maxThetaDeg);
             mp.kind = CacheKind::Sampled;
@@ -41,6 +42,13 @@ std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &
         plan.push_back(mp);
     }
     return plan;
+}
+
+int radianceRecordOrder(const std::vector<MaterialPlan> &plan) {
+    int order = 0;
+    for (const MaterialPlan &p : plan)
+        if (p.kind == CacheKind::Radiance) order = std::max(order, p.order);
+    return order;
 }
 
 const char *cacheKindName(CacheKind kind) {

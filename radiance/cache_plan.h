@@ -24,6 +24,7 @@ struct PlanSettings {
 
 struct MaterialPlan {
     std::string material;
+    int materialIndex = -1;       ///< into Scene::materials
     CacheKind kind = CacheKind::Irradiance;
     int order = 0;                ///< radiance records: the order; sampled: maxOrder
     double bandLimitError = 0.0;  ///< at that order, worst over theta_o and channels (0 for irradiance)
@@ -34,6 +35,9 @@ std::vector<double> worstBandLimitErrors(const Bsdf &bsdf, int maxOrder, double 
 
 /// The plan for every non-emitter material an object uses, in material order.
 std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &settings);
+
+/// The order of the radiance records: the highest order among the materials that use them (0: none do).
+int radianceRecordOrder(const std::vector<MaterialPlan> &plan);
 
 const char *cacheKindName(CacheKind kind);
 nlohmann::json planToJson(const std::vector<MaterialPlan> &plan);

@@ -100,12 +100,12 @@ FrameResult renderDiffuseFrame(Accel &accel, int frame, const RenderSettings &rs
         if (!(albedo > 0.0f).any()) return L;
         const auto tLookup = std::chrono::steady_clock::now();
         const Interpolation in = cache.interpolate(hit.p, sp.frame.n);
-        lookups.seconds += secondsSince(tLookup);
-        ++lookups.lookups;
-        lookups.recordsUsed += uint64_t(in.records);
+        lookups.irradiance.seconds += secondsSince(tLookup);
+        ++lookups.irradiance.lookups;
+        lookups.irradiance.recordsUsed += uint64_t(in.records);
         if (in.weightSum > 0.0f) return Color3f(L + albedo * kInvPi * in.E);
         // No usable record: a one-sample path-traced estimate of the indirect diffuse term.
-        ++lookups.fallbacks;
+        ++lookups.irradiance.fallbacks;
         const Vector3f d = sp.frame.toWorld(squareToCosineHemisphere(Point2f(rng.nextFloat(), rng.nextFloat())));
         const Ray gr(sp.spawnOrigin(d, accel.sceneScale()), d);
         Hit g;

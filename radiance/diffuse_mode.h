@@ -13,7 +13,7 @@
 namespace trc {
 
 struct DiffuseModeSettings {
-    IrradianceCacheSettings cache;
+    CacheSettings cache;
     GatherSettings gather;
     int overtureSpacing = 32; ///< pixel spacing of the first placement pass, halved each pass down to 1. Default 32.
 };

@@ -7,32 +7,32 @@ namespace trc {
 int phiDivisions(int M) { return std::max(1, int(std::lround(kPi * float(M)))); }
 
 void stratifiedDirections(HemisphereStrata &h, PCG32 &rng) {
+    const StrataLayout layout = h.layout();
     for (int j = 0; j < h.M; ++j)
         for (int k = 0; k < h.N; ++k) {
-            // Ward 1988 / Mitsuba generateDirections: theta_j = asin sqrt((j + xi1)/M), phi_k = 2 pi (k + xi2)/N.
-            const float sin2 = (float(j) + rng.nextFloat()) / float(h.M);
-            const float phi = 2.0f * kPi * (float(k) + rng.nextFloat()) / float(h.N);
-            const float sinT = std::sqrt(sin2), cosT = safeSqrt(1.0f - sin2);
-            h.dirs[h.index(j, k)] = Vector3f(sinT * std::cos(phi), sinT * std::sin(phi), cosT);
+            const double xi1 = rng.nextFloat(), xi2 = rng.nextFloat();
+            h.dirs[h.index(j, k)] = strataDirection(layout, j, k, xi1, xi2).cast<float>().normalized();
         }
+}
+
+void hemisphereDistances(const HemisphereStrata &h, float &harmonicMeanDistance, float &minHitDistance) {
+    double invDistSum = 0.0;
+    minHitDistance = std::numeric_limits<float>::infinity();
+    for (size_t i = 0; i < h.dirs.size(); ++i) {
+        invDistSum += 1.0 / double(h.distance[i]);
+        if (h.dirs[i].z() > 0.173f) minHitDistance = std::min(minHitDistance, h.distance[i]);
+    }
+    harmonicMeanDistance = invDistSum > 0.0 ? float(double(h.dirs.size()) / invDistSum) : std::numeric_limits<float>::infinity();
 }
 
 HemisphereEstimate estimateHemisphere(const HemisphereStrata &h) {
     HemisphereEstimate est;
     const int M = h.M, N = h.N;
     const double cellWeight = kPi / double(M * N);
-    double invDistSum = 0.0;
-    float minDist = std::numeric_limits<float>::infinity();
     Eigen::Array3d E = Eigen::Array3d::Zero();
-    for (size_t i = 0; i < h.dirs.size(); ++i) {
-        E += h.radiance[i].cast<double>();
-        invDistSum += 1.0 / double(h.distance[i]);
-        // Mitsuba: R0 is the minimum over rays at least 10 degrees above the tangent plane (cos theta > 0.173).
-        if (h.dirs[i].z() > 0.173f) minDist = std::min(minDist, h.distance[i]);
-    }
+    for (size_t i = 0; i < h.dirs.size(); ++i) E += h.radiance[i].cast<double>();
     est.E = (E * cellWeight).cast<float>();
-    est.harmonicMeanDistance = invDistSum > 0.0 ? float(double(M * N) / invDistSum) : std::numeric_limits<float>::infinity();
-    est.minHitDistance = minDist;
+    hemisphereDistances(h, est.harmonicMeanDistance, est.minHitDistance);
 
     // Cell borders theta_j^- = asin sqrt(j/M); cell centres theta_j = asin sqrt((j + 1/2)/M).
     auto sinBorder = [M](int j) { return std::sqrt(float(j) / float(M)); };

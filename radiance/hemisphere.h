@@ -7,27 +7,32 @@
 
 #include "core/frame.h"
 #include "core/rng.h"
+#include "radiance/sh_projection.h"
 
 #include <functional>
 #include <vector>
 
 namespace trc {
 
-/// The strata of one hemisphere, in the record's local frame (z = normal).
+/// The strata of one hemisphere, in the record's local frame (z = normal):
+/// cosine-weighted for irradiance records, uniform in solid angle for radiance records.
 struct HemisphereStrata {
     int M = 0, N = 0;               ///< theta and phi divisions
+    StrataKind kind = StrataKind::CosineWeighted;
     std::vector<Vector3f> dirs;     ///< local directions, index j * N + k
     std::vector<Color3f> radiance;  ///< incoming radiance per stratum
     std::vector<float> distance;    ///< hit distance per stratum (infinity on a miss)
 
-    HemisphereStrata(int m, int n) : M(m), N(n), dirs(size_t(m * n)), radiance(size_t(m * n), Color3f::Zero()), distance(size_t(m * n), 0.0f) {}
+    HemisphereStrata(int m, int n, StrataKind k = StrataKind::CosineWeighted)
+        : M(m), N(n), kind(k), dirs(size_t(m * n)), radiance(size_t(m * n), Color3f::Zero()), distance(size_t(m * n), 0.0f) {}
     size_t index(int j, int k) const { return size_t(j * N + k); }
+    StrataLayout layout() const { return StrataLayout{M, N, kind}; }
 };
 
 /// N = round(pi M) (Radiance's divsample), at least 1.
 int phiDivisions(int M);
 
-/// Jittered cosine-weighted directions of every stratum (rng draws two numbers a stratum).
+/// Jittered directions of every stratum (rng draws two numbers a stratum).
 void stratifiedDirections(HemisphereStrata &h, PCG32 &rng);
 
 /// Everything a record needs from its gathered hemisphere; vectors are in the local frame.
@@ -39,6 +44,11 @@ struct HemisphereEstimate {
     Eigen::Matrix3f translationalGradient = Eigen::Matrix3f::Zero(); ///< column c: d E_c / dx, local (z row 0)
 };
 
+/// From cosine-weighted strata.
 HemisphereEstimate estimateHemisphere(const HemisphereStrata &h);
+
+/// The distance statistics of any strata: harmonic mean, and the minimum over
+/// strata at least 10 degrees above the tangent plane (Mitsuba: cos theta > 0.173).
+void hemisphereDistances(const HemisphereStrata &h, float &harmonicMeanDistance, float &minHitDistance);
 
 } // namespace trc

@@ -36,25 +36,25 @@ IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emi
     toWorld << frame.s, frame.t, frame.n;
     r.rotationalGradient = toWorld * est.rotationalGradient;
     r.translationalGradient = toWorld * est.translationalGradient;
-    const Vector3f extent = accel.bounds().isEmpty() ? Vector3f::Ones() : Vector3f(accel.bounds().sizes());
-    setRecordRadius(r, at.footprint, settings, extent.maxCoeff());
+    const Color3f gradNorm(r.translationalGradient.col(0).norm(), r.translationalGradient.col(1).norm(), r.translationalGradient.col(2).norm());
+    r.translationalGradient *= setRecordRadius(r, r.E, gradNorm, at.footprint, settings, sceneExtent(accel));
     return r;
 }
 
-void setRecordRadius(IrradianceRecord &r, float footprint, const GatherSettings &settings, float sceneExtent) {
+float sceneExtent(const Accel &accel) { return accel.bounds().isEmpty() ? 1.0f : Vector3f(accel.bounds().sizes()).maxCoeff(); }
+
+float setRecordRadius(RecordSupport &r, const Color3f &E, const Color3f &gradientNorm, float footprint, const GatherSettings &settings, float sceneExtent) {
     // Screen-space limits (Mitsuba: 3 and 20 footprints), within [0.005, 0.32] x the scene's extent.
     r.rMax = std::max(0.005f * sceneExtent, std::min(settings.maxSpacing * footprint, 0.32f * sceneExtent));
     r.rMin = std::min(settings.minSpacing * footprint, r.rMax);
     float R = std::min(0.5f * r.minHitDistance, 0.32f * sceneExtent);
     // Gradient limiting (Krivanek et al. 2005): R <= E / |grad_t E| per channel.
-    for (int c = 0; c < 3; ++c) {
-        const float g = r.translationalGradient.col(c).norm();
-        if (g > 0.0f && r.E[c] > 0.0f) R = std::min(R, r.E[c] / g);
-    }
+    for (int c = 0; c < 3; ++c)
+        if (gradientNorm[c] > 0.0f && E[c] > 0.0f) R = std::min(R, E[c] / gradientNorm[c]);
     r.unclampedRadius = R;
     r.radius = clampRadius(r);
     // A radius clamped up would extrapolate the gradient too far: damp it by R / R_min.
-    if (R < r.rMin && r.rMin > 0.0f) r.translationalGradient *= R / r.rMin;
+    return R < r.rMin && r.rMin > 0.0f ? R / r.rMin : 1.0f;
 }
 
 } // namespace trc

@@ -28,9 +28,13 @@ struct GatherSettings {
 IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at,
                                          PCG32 &rng, RayCounters &rays);
 
-/// The radius rules applied to a record whose E, distances and gradients are set:
-/// R = min(minHitDistance/2, scene cap), gradient limiting R <= E_c/|grad_t E_c|,
-/// clamp to [rMin, rMax], and the translational gradient damped by R_unclamped/rMin when clamped up.
-void setRecordRadius(IrradianceRecord &r, float footprint, const GatherSettings &settings, float sceneExtent);
+/// The radius rules applied to a record whose distances are set, given its irradiance E and the norms
+/// of E's translational gradient per channel: R = min(minHitDistance/2, scene cap), gradient limiting
+/// R <= E_c/|grad_t E_c| (Krivanek et al. 2005), clamp to [rMin, rMax]. Returns the factor by which the
+/// caller damps the translational gradients: R_unclamped/rMin when R was clamped up, else 1.
+float setRecordRadius(RecordSupport &r, const Color3f &E, const Color3f &gradientNorm, float footprint, const GatherSettings &settings, float sceneExtent);
+
+/// The longest side of the scene's bounds (1 for an empty scene): the unit of the radius caps.
+float sceneExtent(const Accel &accel);
 
 } // namespace trc

@@ -1,25 +1,31 @@
-// An irradiance cache record (Ward 1988; Ward & Heckbert 1992): indirect
-// irradiance at a point with its validity radius and gradients.
+// Cache records (Ward 1988; Ward & Heckbert 1992): what every record kind
+// holds for placement and weighting (RecordSupport), and the irradiance record,
+// indirect irradiance at a point with its validity radius and gradients.
 #pragma once
 
 #include "core/math.h"
 
 namespace trc {
 
-struct IrradianceRecord {
+/// Position, normal and validity radius of a record: what the weights, the
+/// octree and neighbor clamping see, shared by irradiance and radiance records.
+struct RecordSupport {
     Point3f p = Point3f::Zero();
     Normal3f n = Normal3f::UnitZ();      ///< on the side the record was gathered from
-    Color3f E = Color3f::Zero();         ///< irradiance of indirect light
     float harmonicMeanDistance = 0.0f;   ///< of the gather rays
     float minHitDistance = 0.0f;         ///< of the gather rays at least 10 degrees above the tangent plane
     float unclampedRadius = 0.0f;        ///< validity radius before the screen-space clamp (neighbor clamping works on it)
     float radius = 0.0f;                 ///< validity radius R used by the weights
     float rMin = 0.0f, rMax = 0.0f;      ///< the clamp range at this record (pixel footprints, scene size)
+};
+
+struct IrradianceRecord : RecordSupport {
+    Color3f E = Color3f::Zero();         ///< irradiance of indirect light
     Eigen::Matrix3f rotationalGradient = Eigen::Matrix3f::Zero();    ///< column c: world d E_c / d(rotation axis)
     Eigen::Matrix3f translationalGradient = Eigen::Matrix3f::Zero(); ///< column c: world d E_c / dx
 };
 
 /// The validity radius from the unclamped one: clamp to [rMin, rMax].
-inline float clampRadius(const IrradianceRecord &r) { return clamp(r.unclampedRadius, r.rMin, r.rMax); }
+inline float clampRadius(const RecordSupport &r) { return clamp(r.unclampedRadius, r.rMin, r.rMax); }
 
 } // namespace trc

@@ -22,7 +22,7 @@ ShSampleSet sphereQuadrature(int nTheta, int nPhi) {
     return s;
 }
 
-ShDir strataDirection(const HemisphereStrata &s, int j, int k, double xi1, double xi2) {
+ShDir strataDirection(const StrataLayout &s, int j, int k, double xi1, double xi2) {
     const double u = (j + xi1) / s.M, phi = 2.0 * M_PI * (k + xi2) / s.N;
     double cosT, sinT;
     if (s.kind == StrataKind::CosineWeighted) {
@@ -37,13 +37,18 @@ ShDir strataDirection(const HemisphereStrata &s, int j, int k, double xi1, doubl
     return ShDir(sinT * std::cos(phi), sinT * std::sin(phi), cosT);
 }
 
-double strataWeight(const HemisphereStrata &s, const ShDir &d) {
+double strataBorderCos(const StrataLayout &s, int j) {
+    const double u = double(j) / s.M;
+    return s.kind == StrataKind::CosineWeighted ? std::sqrt(std::max(0.0, 1.0 - u)) : 1.0 - u;
+}
+
+double strataWeight(const StrataLayout &s, const ShDir &d) {
     const double cells = double(s.M) * s.N;
     // Cosine-weighted: pdf cos(theta) / pi per sample; uniform: pdf 1 / (2 pi).
     return s.kind == StrataKind::CosineWeighted ? M_PI / (cells * d.z()) : 2.0 * M_PI / cells;
 }
 
-ShSampleSet hemisphereStrata(const HemisphereStrata &s, const std::vector<Eigen::Vector2d> &xi) {
+ShSampleSet hemisphereStrata(const StrataLayout &s, const std::vector<Eigen::Vector2d> &xi) {
     ShSampleSet set;
     for (int j = 0; j < s.M; ++j)
         for (int k = 0; k < s.N; ++k) {

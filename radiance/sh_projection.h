@@ -40,18 +40,20 @@ enum class StrataKind {
     UniformSolidAngle,
 };
 
-struct HemisphereStrata {
+struct StrataLayout {
     int M = 8;   ///< strata in theta, default 8
     int N = 25;  ///< strata in phi, default 25 (= round(pi M), Radiance's choice)
     StrataKind kind = StrataKind::UniformSolidAngle; ///< default uniform in solid angle
 };
 
 /// The direction of stratum (j, k) at jitter (xi1, xi2) in [0, 1)^2 (0.5, 0.5 is the stratum's centre).
-ShDir strataDirection(const HemisphereStrata &s, int j, int k, double xi1 = 0.5, double xi2 = 0.5);
+ShDir strataDirection(const StrataLayout &s, int j, int k, double xi1 = 0.5, double xi2 = 0.5);
+/// cos(theta) of the border above stratum row j (j = 0: the pole, j = M: the horizon).
+double strataBorderCos(const StrataLayout &s, int j);
 /// The solid-angle weight of a sample of the strata at direction d (see StrataKind).
-double strataWeight(const HemisphereStrata &s, const ShDir &d);
+double strataWeight(const StrataLayout &s, const ShDir &d);
 /// All M N samples, index j N + k; xi holds M N jitter pairs in the same order, or is empty for the centres.
-ShSampleSet hemisphereStrata(const HemisphereStrata &s, const std::vector<Eigen::Vector2d> &xi = {});
+ShSampleSet hemisphereStrata(const StrataLayout &s, const std::vector<Eigen::Vector2d> &xi = {});
 
 /// The additive zero of a value type (scalar, Eigen array or vector).
 template <class V> V shZero() {

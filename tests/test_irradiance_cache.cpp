@@ -140,7 +140,7 @@ TEST_CASE("neighbor clamping on hand-built records", "[irradiance][clamping]") {
     CHECK(a.unclampedRadius == Approx(0.2f));
     CHECK(a.radius == Approx(1.0f));
     // Through the cache: inserting records shrinks the neighbours' radii.
-    IrradianceCache cache(Eigen::AlignedBox3f(Point3f(-10, -10, -10), Point3f(10, 10, 10)), IrradianceCacheSettings());
+    IrradianceCache cache(Eigen::AlignedBox3f(Point3f(-10, -10, -10), Point3f(10, 10, 10)), CacheSettings());
     cache.insert(recordAt(Point3f(0, 0, 0), Normal3f(0, 0, 1), 3.0f));
     cache.insert(recordAt(Point3f(2, 0, 0), Normal3f(0, 0, 1), 0.25f));
     CHECK(cache.records()[0].radius == Approx(2.25f));

@@ -52,7 +52,7 @@ TEST_CASE("SH projection of a rotated function equals the rotated projection", "
 
 TEST_CASE("SH projection on hemisphere strata: weights and the clamped cosine's analytic coefficients", "[sh]") {
     for (StrataKind kind : {StrataKind::CosineWeighted, StrataKind::UniformSolidAngle}) {
-        const HemisphereStrata s{64, 201, kind};
+        const StrataLayout s{64, 201, kind};
         const ShSampleSet set = hemisphereStrata(s);
         double solidAngle = 0, projected = 0;
         for (size_t k = 0; k < set.dirs.size(); ++k) {
@@ -66,7 +66,7 @@ TEST_CASE("SH projection on hemisphere strata: weights and the clamped cosine's 
     // (0.8862, 1.0233, 0.4954, 0, -0.1108, ...).
     CHECK(test::zonalCosPower(1, 1.0) == Approx(1.0233).margin(1e-4));
     const int L = 8;
-    auto maxError = [&](const HemisphereStrata &s) {
+    auto maxError = [&](const StrataLayout &s) {
         const ShSampleSet set = hemisphereStrata(s);
         std::vector<double> values;
         for (const Vector3d &d : set.dirs) values.push_back(d.z());
@@ -100,7 +100,7 @@ TEST_CASE("SH projection on hemisphere strata: weights and the clamped cosine's 
     CHECK(c256 <= c64 / 6); // order 1.5: factor 8 for 4x the strata
     CHECK(c256 <= 1e-3);
     // Jittered strata are unbiased: the mean over many jitters converges to the integral.
-    const HemisphereStrata s{8, 25, StrataKind::UniformSolidAngle};
+    const StrataLayout s{8, 25, StrataKind::UniformSolidAngle};
     PCG32 rng(3, 3);
     double mean = 0;
     const int trials = 400;

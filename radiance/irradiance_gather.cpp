@@ -6,15 +6,14 @@
 
 namespace trc {
 
-IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at,
-                                         PCG32 &rng, RayCounters &rays) {
-    HemisphereStrata h(settings.hemisphere, phiDivisions(settings.hemisphere));
+void gatherStrata(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at, const Frame &frame,
+                  HemisphereStrata &h, PCG32 &rng, RayCounters &rays) {
     stratifiedDirections(h, rng);
-    const Frame frame(at.n);
     const Point3f origin = offsetRayOrigin(at.p, at.ng, accel.sceneScale());
     for (size_t i = 0; i < h.dirs.size(); ++i) {
         const Vector3f d = frame.toWorld(h.dirs[i]);
         h.distance[i] = std::numeric_limits<float>::infinity();
+        h.radiance[i] = Color3f::Zero();
         if (d.dot(at.ng) <= 0.0f) continue; // below the geometric surface: no light
         const Ray ray(origin, d);
         ++rays.indirect;
@@ -25,6 +24,13 @@ IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emi
         h.distance[i] = std::max(hit.t, at.footprint);
         h.radiance[i] = radianceFromHit(accel, emitters, settings.pathTracing, ray, hit, false, rng, rays);
     }
+}
+
+IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at,
+                                         PCG32 &rng, RayCounters &rays) {
+    HemisphereStrata h(settings.hemisphere, phiDivisions(settings.hemisphere));
+    const Frame frame(at.n);
+    gatherStrata(accel, emitters, settings, at, frame, h, rng, rays);
     const HemisphereEstimate est = estimateHemisphere(h);
     IrradianceRecord r;
     r.p = at.p;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/path_tracer.h"
+#include "radiance/hemisphere.h"
 #include "radiance/irradiance_record.h"
 
 namespace trc {
@@ -22,6 +23,12 @@ struct GatherSettings {
     /// Path tracing of each gather ray's hit: bounces = B - 1 for `--bounces B`.
     PathTracerSettings pathTracing;
 };
+
+/// Traces one jittered ray per stratum of h (its kind and size set) in `frame` at `at`: each
+/// stratum's radiance is the light leaving the hit toward p by path tracing (emission excluded:
+/// direct light is per pixel), its distance the hit's (at least one footprint; infinity on a miss).
+void gatherStrata(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at, const Frame &frame,
+                  HemisphereStrata &h, PCG32 &rng, RayCounters &rays);
 
 /// The record at `at`. Each gather ray's radiance is the light leaving its hit
 /// toward p by path tracing (emission excluded: direct light is per pixel).

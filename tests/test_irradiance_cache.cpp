@@ -5,6 +5,7 @@
 #include "radiance/diffuse_mode.h"
 #include "radiance/irradiance_cache.h"
 #include "radiance/weights.h"
+#include "gradient_scene.h"
 #include "render_util.h"
 #include "test_util.h"
 
@@ -27,20 +28,6 @@ IrradianceRecord recordAt(const Point3f &p, const Normal3f &n, float radius) {
     r.rMin = 0.0f;
     r.rMax = 1e30f;
     return r;
-}
-
-/// A diffuse floor y = 0, a tilted diffuse panel above it lit by a point light
-/// under the panel, and optionally a wall (occluder) near the origin: the
-/// indirect light at the floor varies smoothly and is deterministic (point
-/// lights have no sampling noise).
-std::string gradientScene(bool occluder) {
-    std::string s = R"({"camera": {"keys": [{"eye": [0, 3, 3], "target": [0, 0, 0]}]},
-      "materials": {"d": {"type": "diffuse", "albedo": [0.8, 0.8, 0.8]}},
-      "objects": [
-        {"name": "floor", "quad": {"origin": [-5, 0, 5], "edge_u": [10, 0, 0], "edge_v": [0, 0, -10]}, "material": "d"},
-        {"name": "panel", "quad": {"origin": [-0.5, 0.8, -0.5], "edge_u": [1, 0.6, 0], "edge_v": [0, 0, 1]}, "material": "d"})";
-    if (occluder) s += R"(, {"name": "wall", "quad": {"origin": [-0.3, 0, -1], "edge_u": [0, 0, 2], "edge_v": [0, 0.5, 0]}, "material": "d"})";
-    return s + R"(], "lights": [{"type": "point", "position": [0.2, 0.7, 0], "intensity": [3, 3, 3]}]})";
 }
 
 /// A record with M theta strata (the finite differences use many strata, so their
@@ -91,7 +78,7 @@ TEST_CASE("irradiance weights: values, monotonicity and rejection", "[irradiance
 TEST_CASE("irradiance translational and rotational gradients match finite differences", "[irradiance][gradients]") {
     for (bool occluder : {false, true}) {
         INFO((occluder ? "corner next to an occluder" : "open plane under a tilted panel"));
-        const Scene scene = parseScene(gradientScene(occluder), "gradients.json");
+        const Scene scene = parseScene(test::gradientScene(occluder), "gradients.json");
         Accel accel(scene);
         const Emitters emitters(accel);
         const Point3f p(0, 0, 0);

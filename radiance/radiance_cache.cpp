@@ -1,0 +1,81 @@
+#include "radiance/radiance_cache.h"
+
+#include "radiance/sh_basis.h"
+#include "radiance/sh_rotation.h"
+
+#include <chrono>
+
+namespace trc {
+
+namespace {
+
+Eigen::Matrix3d frameMatrix(const Frame &f) {
+    Eigen::Matrix3d m;
+    m.col(0) = f.s.cast<double>();
+    m.col(1) = f.t.cast<double>();
+    m.col(2) = f.n.cast<double>();
+    return m;
+}
+
+std::vector<float> rotated(const ShZyzRotation<float> &rot, const std::vector<float> &c) {
+    std::vector<float> out(c.size());
+    shApply(rot, c.data(), out.data(), 3);
+    return out;
+}
+
+} // namespace
+
+uint32_t RadianceCache::insert(RadianceRecord record) {
+    const ShZyzRotation<float> toWorld = makeShZyzRotation<float>(frameMatrix(record.frame), record.order - 1);
+    WorldRecord w{rotated(toWorld, record.lambda),
+                  rotated(toWorld, record.gradS),
+                  rotated(toWorld, record.gradT),
+                  record.frame.s,
+                  record.frame.t,
+                  impliedIrradiance(record.lambda.data(), record.order),
+                  impliedIrradiance(record.gradS.data(), record.order),
+                  impliedIrradiance(record.gradT.data(), record.order)};
+    const uint32_t id = RecordCache::insert(std::move(record));
+    if (world_.size() <= id) world_.resize(size_t(id) + 1);
+    world_[id] = std::move(w);
+    return id;
+}
+
+RadianceInterpolation RadianceCache::interpolate(const Point3f &p, const Normal3f &n, int order, float *world) const {
+    RadianceInterpolation out;
+    const int count = order * order * 3;
+    std::fill(world, world + count, 0.0f);
+    forEachUsable(p, n, [&](uint32_t id, const RadianceRecord &r, float w) {
+        const WorldRecord &k = world_[id];
+        const Vector3f d = p - r.p;
+        float ds = k.s.dot(d), dt = k.t.dot(d);
+        // Krivanek et al. 2005 eq. 11 translational term; dropped where it would turn the record's irradiance negative.
+        if (((k.E + ds * k.dEs + dt * k.dEt) < 0.0f).any()) ds = dt = 0.0f;
+        for (int i = 0; i < count; ++i) world[i] += w * (k.lambda[i] + ds * k.gradS[i] + dt * k.gradT[i]);
+        out.weightSum += w;
+        ++out.records;
+    });
+    if (out.weightSum > 0.0f)
+        for (int i = 0; i < count; ++i) world[i] /= out.weightSum;
+    return out;
+}
+
+Color3f outgoingRadiance(const float *world, const BrdfShTable &table, const Frame &shading, const Vector3f &woLocal, float *scratch,
+                         RotationCounter &counter) {
+    const int order = table.order, count = order * order * 3;
+    const double phiO = std::atan2(double(woLocal.y()), double(woLocal.x()));
+    const double thetaO = std::acos(std::clamp(double(woLocal.z()), -1.0, 1.0));
+    const auto t0 = std::chrono::steady_clock::now();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(-phiO, Eigen::Vector3d::UnitZ()).toRotationMatrix() * frameMatrix(shading).transpose();
+    shApply(makeShZyzRotation<float>(R, order - 1), world, scratch, 3);
+    counter.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++counter.rotations;
+    float *f = scratch + count;
+    brdfShCoefficients(table, thetaO, 0.0, f);
+    Eigen::Array3d L = Eigen::Array3d::Zero();
+    for (int i = 0; i < order * order; ++i)
+        for (int c = 0; c < 3; ++c) L[c] += double(scratch[i * 3 + c]) * double(f[i * 3 + c]);
+    return L.max(0.0).cast<float>();
+}
+
+} // namespace trc

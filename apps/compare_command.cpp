@@ -99,7 +99,7 @@ int compareCommand(const std::vector<std::string> &argv) {
     const auto t0 = std::chrono::steady_clock::now();
     CacheFrameStats stats;
     ProgressReporter progress(uint64_t(tileCount(job.render.width, job.render.height)), "diffuse mode", job.quiet);
-    const Image cached = renderDiffuseFrame(accel, job.firstFrame, job.render, job.diffuse, &progress, stats).image;
+    const Image cached = renderCacheFrame(accel, job.firstFrame, job.render, job.cache, diffuseShadingPlan(scene), &progress, stats).image;
     progress.done();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const Image ref = reference(accel, scene, job, refSpp, cacheDir);

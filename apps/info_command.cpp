@@ -1,5 +1,6 @@
 #include "apps/commands.h"
 #include "apps/options.h"
+#include "apps/render_settings.h"
 
 #include "radiance/cache_plan.h"
 #include "radiance/effects.h"
@@ -107,11 +108,8 @@ int infoCommand(const std::vector<std::string> &argv) {
     const Scene scene = loadScene(args.positionals[0]);
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
     PlanSettings settings;
-    if (auto v = args.get("sh-order")) settings.maxOrder = parseInt(*v, "trc info: --sh-order", 1, 30);
-    if (auto v = args.get("sh-tolerance")) {
-        settings.tolerance = parseFloat(*v, "trc info: --sh-tolerance");
-        if (!(settings.tolerance > 0.0 && settings.tolerance < 1.0)) throw InputError("trc info: --sh-tolerance: must be in (0, 1) (got '" + *v + "')");
-    }
+    for (const char *name : {"sh-order", "sh-tolerance"})
+        if (auto v = args.get(name)) parsePlanOption(name, *v, std::string("trc info: --") + name, settings);
     const std::vector<MaterialPlan> plan = planMaterials(scene, settings);
     const nlohmann::json d = describe(scene, plan);
     if (args.has("json")) {

@@ -29,40 +29,55 @@ static void makeOutputDir(const std::string &dir) {
 
 /// The mode that runs: `auto` takes radiance where the scene has glossy materials, else diffuse.
 static std::string effectiveMode(const std::string &mode, const Effects &effects) {
-    const std::string m = mode == "auto" ? (effects.glossy() ? "radiance" : "diffuse") : mode;
-    if (m == "radiance")
-        throw InputError("trc render: --mode " + mode + (mode == "auto" ? " (the scene has glossy materials, so radiance)" : "") +
-                         ": radiance mode is not available in this build yet; use --mode diffuse (glossy indirect light missing) or --mode pt");
-    return m;
+    return mode == "auto" ? (effects.glossy() ? "radiance" : "diffuse") : mode;
 }
 
-/// Red dots at the records' image positions over a copy of the image.
-static Image drawRecords(const Image &image, const Camera &camera, const std::vector<IrradianceRecord> &records) {
+/// Dots at the records' image positions over a copy of the image: irradiance records red, radiance records blue.
+static Image drawRecords(const Image &image, const Camera &camera, const FrameRecords &records) {
     Image out = image;
-    for (const IrradianceRecord &r : records) {
+    auto dot = [&](const Point3f &p, const Color3f &colour) {
         float px, py;
-        if (!camera.project(r.p, px, py)) continue;
+        if (!camera.project(p, px, py)) return;
         const int x = int(px), y = int(py);
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx)
-                if (x + dx >= 0 && x + dx < out.width && y + dy >= 0 && y + dy < out.height) out.at(x + dx, y + dy) = Color3f(1.0f, 0.0f, 0.0f);
-    }
+                if (x + dx >= 0 && x + dx < out.width && y + dy >= 0 && y + dy < out.height) out.at(x + dx, y + dy) = colour;
+    };
+    for (const IrradianceRecord &r : records.irradiance) dot(r.p, Color3f(1.0f, 0.0f, 0.0f));
+    for (const RadianceRecord &r : records.radiance) dot(r.p, Color3f(0.0f, 0.3f, 1.0f));
     return out;
 }
 
-/// The stats.json fields a cache mode adds to a frame.
-static nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
-    return {{"records_created", s.recordsCreated},
-            {"records_alive", s.recordsCreated},
+/// The stats.json fields of one cache's lookups.
+static nlohmann::json lookupJson(const CacheLookups &l) {
+    return {{"lookups", l.lookups},
+            {"mean_records_per_lookup", l.lookups ? double(l.recordsUsed) / double(l.lookups) : 0.0},
+            {"fallbacks", l.fallbacks},
+            {"thread_seconds", l.seconds}};
+}
+
+nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
+    const uint64_t created = s.recordsCreated + s.radianceRecordsCreated;
+    return {{"records_created", created},
+            {"records_alive", created},
+            {"irradiance_records", s.recordsCreated},
+            {"radiance_records", s.radianceRecordsCreated},
             {"records_gathered", s.candidatesComputed},
-            {"lookups", s.lookups.irradiance.lookups},
-            {"mean_records_per_lookup", s.lookups.irradiance.lookups ? double(s.lookups.irradiance.recordsUsed) / double(s.lookups.irradiance.lookups) : 0.0},
-            {"lookup_fallbacks", s.lookups.irradiance.fallbacks},
-            {"pixels_needing_record", s.pixels ? double(s.recordsCreated) / double(s.pixels) : 0.0},
+            {"pixels_needing_record", s.pixels ? double(created) / double(s.pixels) : 0.0},
+            {"irradiance_lookups", lookupJson(s.lookups.irradiance)},
+            {"radiance_lookups", lookupJson(s.lookups.radiance)},
+            {"sh_rotations", s.lookups.rotations},
+            {"thread_seconds_sh_rotation", s.lookups.rotationSeconds},
+            {"thread_seconds_sh_projection", s.radianceTimes.projection},
+            {"thread_seconds_sh_gradients", s.radianceTimes.gradients},
+            {"samples_by_path", {{"irradiance", s.lookups.samplesIrradiance}, {"radiance", s.lookups.samplesRadiance}, {"sampled", s.lookups.samplesSampled}}},
             {"seconds_records", s.secondsRecords},
             {"seconds_shading", s.secondsShading},
-            {"thread_seconds_lookups", s.lookups.irradiance.seconds},
             {"record_rays", {{"camera", s.recordRays.camera}, {"shadow", s.recordRays.shadow}, {"indirect", s.recordRays.indirect}}}};
+}
+
+ShadingPlan shadingPlanFor(const std::string &mode, const Scene &scene, const CacheModeSettings &cs) {
+    return mode == "radiance" ? radianceShadingPlan(scene, planMaterials(scene, cs.plan), cs.gather) : diffuseShadingPlan(scene);
 }
 
 int renderCommand(const std::vector<std::string> &argv) {
@@ -76,6 +91,9 @@ int renderCommand(const std::vector<std::string> &argv) {
 
     const RenderThreads threads(job.threads);
     Accel accel(scene);
+    const auto tPlan = std::chrono::steady_clock::now();
+    const ShadingPlan plan = mode == "pt" ? ShadingPlan() : shadingPlanFor(mode, scene, job.cache);
+    const double planSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tPlan).count();
     makeOutputDir(job.outDir); // only now: bad input leaves nothing behind
 
     nlohmann::json stats = {{"trc_version", TRC_VERSION},
@@ -83,6 +101,7 @@ int renderCommand(const std::vector<std::string> &argv) {
                             {"settings", job.toJson(threads.count())},
                             {"mode", mode},
                             {"effects", effects.toJson()},
+                            {"seconds_shading_plan", planSeconds},
                             {"frames", nlohmann::json::array()}};
     const auto start = std::chrono::steady_clock::now();
     const int count = job.lastFrame - job.firstFrame + 1;
@@ -94,9 +113,10 @@ int renderCommand(const std::vector<std::string> &argv) {
         if (index > 0) label += ", sequence ETA " + std::to_string(int(elapsed / index * (count - index) + 0.5)) + "s";
         ProgressReporter progress(uint64_t(tiles), label, job.quiet);
         CacheFrameStats cacheStats;
-        std::vector<IrradianceRecord> records;
-        const FrameResult result = mode == "diffuse" ? renderDiffuseFrame(accel, f, job.render, job.diffuse, &progress, cacheStats, &records)
-                                                     : renderFrame(accel, f, job.render, &progress);
+        FrameRecords records;
+        const bool cached = mode != "pt";
+        const FrameResult result = cached ? renderCacheFrame(accel, f, job.render, job.cache, plan, &progress, cacheStats, &records)
+                                          : renderFrame(accel, f, job.render, &progress);
         progress.done();
         if (!job.debugRecords.empty() && f == job.lastFrame) writePng(drawRecords(result.image, frameCamera(scene, f, job.render), records), job.debugRecords, job.exposure);
         writeExr(result.image, frameName(job.outDir, f, "exr"));
@@ -105,7 +125,7 @@ int renderCommand(const std::vector<std::string> &argv) {
                                    {"seconds", progress.elapsedSeconds()},
                                    {"rays", {{"camera", result.rays.camera}, {"shadow", result.rays.shadow}, {"indirect", result.rays.indirect}}},
                                    {"invalid_samples", result.invalidSamples}});
-        if (mode == "diffuse") stats["frames"].back().update(cacheFrameJson(cacheStats));
+        if (cached) stats["frames"].back().update(cacheFrameJson(cacheStats));
         stats["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         stats["peak_rss_mb"] = peakRssMb();
         writeTextAtomically((std::filesystem::path(job.outDir) / "stats.json").string(), stats.dump(2) + "\n");

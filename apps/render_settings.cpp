@@ -13,18 +13,20 @@ const CommandSpec &renderCommandSpec() {
         "command line come from the scene's \"render\" block, then from the defaults below.",
         {
             {"out", "DIR", "out/<scene name>", "output directory"},
-            {"mode", "MODE", "pt", "pt | diffuse | radiance | auto (auto: diffuse without glossy materials; radiance is not in this build)"},
+            {"mode", "MODE", "pt", "pt | diffuse | radiance | auto (auto: radiance where the scene has glossy materials, else diffuse)"},
             {"spp", "N", "16", "samples per pixel (stratified, box filter)"},
             {"bounces", "B", "3", "indirect bounces; 0 = direct light only (Mitsuba max_depth = B + 2)"},
             {"mis", "on|off", "on", "pt: combine light and BSDF sampling by the power heuristic, or light sampling only"},
             {"rr-depth", "N", "5", "pt: Russian roulette from bounce N on"},
             {"light-samples", "N", "1", "area-light samples (shadow rays) per shading point"},
-            {"accuracy", "A", "1", "diffuse: irradiance cache accuracy a (smaller = more records); kappa = 1/a"},
-            {"hemisphere", "M", "12", "diffuse: gather strata M x round(pi M) per record"},
-            {"min-spacing", "F", "3", "diffuse: smallest record radius, in pixel footprints"},
-            {"max-spacing", "F", "20", "diffuse: largest record radius, in pixel footprints"},
-            {"weight", "kappa|ward", "kappa", "diffuse: Tabellion-Lamorlette kappa-max weight or Ward's 1988 weight"},
-            {"debug-records", "OUT.png", "", "diffuse: draw the records of the last frame over its image"},
+            {"accuracy", "A", "1", "cache modes: record accuracy a (smaller = more records); kappa = 1/a"},
+            {"hemisphere", "M", "12", "cache modes: gather strata M x round(pi M) per record (radiance records: M >= the SH order)"},
+            {"min-spacing", "F", "3", "cache modes: smallest record radius, in pixel footprints"},
+            {"max-spacing", "F", "20", "cache modes: largest record radius, in pixel footprints"},
+            {"weight", "kappa|ward", "kappa", "cache modes: Tabellion-Lamorlette kappa-max weight or Ward's 1988 weight"},
+            {"sh-order", "N", "20", "radiance: highest SH order radiance records may use (1..30)"},
+            {"sh-tolerance", "T", "0.05", "radiance: largest band-limit error a radiance record may leave"},
+            {"debug-records", "OUT.png", "", "cache modes: draw the records of the last frame over its image (irradiance red, radiance blue)"},
             {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
             {"resolution", "WxH", "the scene's", "image size"},
             {"threads", "N", "0 = all cores", "render threads"},
@@ -40,7 +42,7 @@ namespace {
 
 /// The options a scene's "render" block may set.
 const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "light-samples", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
-                                        "frames", "seed", "exposure"};
+                                        "sh-order", "sh-tolerance", "frames", "seed", "exposure"};
 
 /// A positive finite number.
 float parsePositive(const std::string &text, const std::string &where) {
@@ -115,7 +117,7 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     if (auto s = lookup(scene, args, "rr-depth")) job.render.pt.rrDepth = parseInt(s->text, s->where, 1, 1000);
     if (auto s = lookup(scene, args, "light-samples")) job.render.pt.lightSamples = parseInt(s->text, s->where, 1, 1024);
     if (auto s = lookup(scene, args, "frames")) parseFrames(*s, scene.frames, job);
-    DiffuseModeSettings &d = job.diffuse;
+    CacheModeSettings &d = job.cache;
     if (auto s = lookup(scene, args, "accuracy")) d.cache.accuracy = parsePositive(s->text, s->where);
     if (auto s = lookup(scene, args, "hemisphere")) d.gather.hemisphere = parseInt(s->text, s->where, 1, 256);
     if (auto s = lookup(scene, args, "min-spacing")) d.gather.minSpacing = parsePositive(s->text, s->where);
@@ -125,6 +127,9 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
         if (s->text != "kappa" && s->text != "ward") throw InputError(s->where + ": expected kappa or ward (got '" + s->text + "')");
         d.cache.weight = s->text == "kappa" ? WeightKind::KappaMax : WeightKind::Ward;
     }
+    d.radianceCache = d.cache;
+    for (const char *name : {"sh-order", "sh-tolerance"})
+        if (auto s = lookup(scene, args, name)) parsePlanOption(name, s->text, s->where, d.plan);
     if (auto v = args.get("debug-records")) job.debugRecords = *v;
     if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
     if (auto s = lookup(scene, args, "exposure")) job.exposure = parseFloat(s->text, s->where);
@@ -141,6 +146,15 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     return job;
 }
 
+void parsePlanOption(const std::string &name, const std::string &text, const std::string &where, PlanSettings &settings) {
+    if (name == "sh-order") {
+        settings.maxOrder = parseInt(text, where, 1, 30);
+        return;
+    }
+    settings.tolerance = parseFloat(text, where);
+    if (!(settings.tolerance > 0.0 && settings.tolerance < 1.0)) throw InputError(where + ": must be in (0, 1) (got '" + text + "')");
+}
+
 nlohmann::json RenderJob::toJson(int effectiveThreads) const {
     return {{"mode", mode},
             {"spp", render.spp},
@@ -153,11 +167,13 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"threads", effectiveThreads},
             {"seed", render.seed},
             {"exposure", exposure},
-            {"accuracy", diffuse.cache.accuracy},
-            {"hemisphere", diffuse.gather.hemisphere},
-            {"min_spacing", diffuse.gather.minSpacing},
-            {"max_spacing", diffuse.gather.maxSpacing},
-            {"weight", diffuse.cache.weight == WeightKind::KappaMax ? "kappa" : "ward"},
+            {"accuracy", cache.cache.accuracy},
+            {"hemisphere", cache.gather.hemisphere},
+            {"min_spacing", cache.gather.minSpacing},
+            {"max_spacing", cache.gather.maxSpacing},
+            {"weight", cache.cache.weight == WeightKind::KappaMax ? "kappa" : "ward"},
+            {"sh_order", cache.plan.maxOrder},
+            {"sh_tolerance", cache.plan.tolerance},
             {"out", outDir},
             {"quiet", quiet}};
 }

@@ -5,7 +5,7 @@
 #include "apps/options.h"
 #include "core/renderer.h"
 #include "core/scene.h"
-#include "radiance/diffuse_mode.h"
+#include "radiance/cache_mode.h"
 
 #include <nlohmann/json.hpp>
 
@@ -16,7 +16,7 @@ namespace trc {
 struct RenderJob {
     std::string mode = "pt";  ///< pt | diffuse | radiance | auto
     RenderSettings render;
-    DiffuseModeSettings diffuse;       ///< cache settings of --mode diffuse
+    CacheModeSettings cache;           ///< settings of the cache modes (diffuse, radiance)
     std::string debugRecords;          ///< PNG path for record positions, empty = none
     int firstFrame = 0, lastFrame = 0; ///< inclusive
     int threads = 0;          ///< 0 = all hardware threads
@@ -32,5 +32,14 @@ const CommandSpec &renderCommandSpec();
 /// Resolves and validates every setting; throws InputError naming the option
 /// ("trc render: --spp: ...") or the scene key ("scene.json: render.spp: ...").
 RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args);
+
+/// The stats.json fields a cache mode adds to a frame.
+nlohmann::json cacheFrameJson(const CacheFrameStats &s);
+
+/// The shading plan of a cache mode ("diffuse" or "radiance"); radiance builds the BRDF SH tables.
+ShadingPlan shadingPlanFor(const std::string &mode, const Scene &scene, const CacheModeSettings &cs);
+
+/// --sh-order (1..30) and --sh-tolerance (0..1, exclusive) into settings; `where` names each source.
+void parsePlanOption(const std::string &name, const std::string &text, const std::string &where, PlanSettings &settings);
 
 } // namespace trc

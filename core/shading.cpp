@@ -6,7 +6,8 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f
     ShadingPoint sp;
     sp.hit = hit;
     sp.wo = wo;
-    sp.material = &scene.materials[size_t(scene.objects[hit.object].materialOf(hit.prim))];
+    sp.materialIndex = size_t(scene.objects[hit.object].materialOf(hit.prim));
+    sp.material = &scene.materials[sp.materialIndex];
     const bool flip = hit.ng.dot(wo) < 0.0f;
     sp.ng = flip ? Normal3f(-hit.ng) : hit.ng;
     sp.frame = Frame(flip ? Normal3f(-hit.ns) : hit.ns);

@@ -16,6 +16,7 @@ struct ShadingPoint {
     Normal3f ng;              ///< geometric normal on the side of wo
     Vector3f wo;              ///< toward the viewer, world space
     const Material *material = nullptr;
+    size_t materialIndex = 0; ///< of material in Scene::materials
 
     /// Offset origin for a ray leaving toward world direction d.
     Point3f spawnOrigin(const Vector3f &d, float sceneScale) const {

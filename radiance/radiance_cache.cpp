@@ -61,15 +61,15 @@ RadianceInterpolation RadianceCache::interpolate(const Point3f &p, const Normal3
 }
 
 Color3f outgoingRadiance(const float *world, const BrdfShTable &table, const Frame &shading, const Vector3f &woLocal, float *scratch,
-                         RotationCounter &counter) {
+                         LookupCounters &counters) {
     const int order = table.order, count = order * order * 3;
     const double phiO = std::atan2(double(woLocal.y()), double(woLocal.x()));
     const double thetaO = std::acos(std::clamp(double(woLocal.z()), -1.0, 1.0));
     const auto t0 = std::chrono::steady_clock::now();
     const Eigen::Matrix3d R = Eigen::AngleAxisd(-phiO, Eigen::Vector3d::UnitZ()).toRotationMatrix() * frameMatrix(shading).transpose();
     shApply(makeShZyzRotation<float>(R, order - 1), world, scratch, 3);
-    counter.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++counter.rotations;
+    counters.rotationSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++counters.rotations;
     float *f = scratch + count;
     brdfShCoefficients(table, thetaO, 0.0, f);
     Eigen::Array3d L = Eigen::Array3d::Zero();

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "brdf/brdf_sh_table.h"
+#include "core/renderer.h"
 #include "radiance/radiance_record.h"
 #include "radiance/record_cache.h"
 
@@ -45,17 +46,11 @@ private:
     std::vector<WorldRecord> world_;
 };
 
-/// Time and count of the SH rotations made by outgoingRadiance.
-struct RotationCounter {
-    uint64_t rotations = 0;
-    double seconds = 0.0;
-};
-
 /// L_o(wo) = sum_lm lambda'_lm f_lm(theta_o, 0), lambda' = D(Rz(-phi_o) F^T) world: the interpolated
 /// coefficients rotated into the shading frame F turned about n to the view's azimuth phi_o (woLocal in F),
 /// against the table's order^2 coefficients. Clamped to >= 0 per channel (SH ringing can go negative).
-/// scratch holds at least 2 table.order^2 * 3 floats.
+/// scratch holds at least 2 table.order^2 * 3 floats. Counts the rotation and its time in counters.
 Color3f outgoingRadiance(const float *world, const BrdfShTable &table, const Frame &shading, const Vector3f &woLocal, float *scratch,
-                         RotationCounter &counter);
+                         LookupCounters &counters);
 
 } // namespace trc

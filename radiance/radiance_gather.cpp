@@ -2,6 +2,8 @@
 
 #include "radiance/sh_basis.h"
 
+#include <chrono>
+
 namespace trc {
 
 StrataLayout radianceStrata(const GatherSettings &settings, int order) {
@@ -10,7 +12,8 @@ StrataLayout radianceStrata(const GatherSettings &settings, int order) {
 }
 
 RadianceRecord radianceRecordFromStrata(const HemisphereStrata &h, const ShBorderTable &table, const Frame &frame, const RecordPlacement &at,
-                                        const GatherSettings &settings, float sceneExtent) {
+                                        const GatherSettings &settings, float sceneExtent, RadianceRecordTimes *times) {
+    const auto t0 = std::chrono::steady_clock::now();
     RadianceRecord r;
     r.p = at.p;
     r.n = frame.n;
@@ -28,7 +31,12 @@ RadianceRecord radianceRecordFromStrata(const HemisphereStrata &h, const ShBorde
             for (int c = 0; c < 3; ++c) acc[size_t(k) * 3 + c] += y[k] * L[c];
     }
     r.lambda.assign(acc.begin(), acc.end());
+    const auto t1 = std::chrono::steady_clock::now();
     shTranslationalGradients(table, h, r.gradS, r.gradT);
+    if (times) {
+        times->projection += std::chrono::duration<double>(t1 - t0).count();
+        times->gradients += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
     hemisphereDistances(h, r.harmonicMeanDistance, r.minHitDistance);
     // The irradiance cache's radius rules on the irradiance the record implies and its gradient.
     const Color3f E = impliedIrradiance(r.lambda.data(), r.order);
@@ -43,11 +51,11 @@ RadianceRecord radianceRecordFromStrata(const HemisphereStrata &h, const ShBorde
 }
 
 RadianceRecord computeRadianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const ShBorderTable &table,
-                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays) {
+                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays, RadianceRecordTimes *times) {
     HemisphereStrata h(table.layout.M, table.layout.N, StrataKind::UniformSolidAngle);
     const Frame frame(at.n);
     gatherStrata(accel, emitters, settings, at, frame, h, rng, rays);
-    return radianceRecordFromStrata(h, table, frame, at, settings, sceneExtent(accel));
+    return radianceRecordFromStrata(h, table, frame, at, settings, sceneExtent(accel), times);
 }
 
 } // namespace trc

@@ -15,13 +15,18 @@ namespace trc {
 /// (no 1/cos theta weight near the horizon), N = round(pi M) columns. M >= order resolves the bands in theta.
 StrataLayout radianceStrata(const GatherSettings &settings, int order);
 
+/// Thread-seconds spent on the SH side of records (the gather rays are timed by the caller).
+struct RadianceRecordTimes {
+    double projection = 0.0, gradients = 0.0;
+};
+
 /// Lambda, its gradients, distances and radius of the strata h (already gathered) at `at`.
 /// The table gives the order and must match h's layout.
 RadianceRecord radianceRecordFromStrata(const HemisphereStrata &h, const ShBorderTable &table, const Frame &frame, const RecordPlacement &at,
-                                        const GatherSettings &settings, float sceneExtent);
+                                        const GatherSettings &settings, float sceneExtent, RadianceRecordTimes *times = nullptr);
 
 /// The record at `at` (table from makeShBorderTable(radianceStrata(settings, order), order)).
 RadianceRecord computeRadianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const ShBorderTable &table,
-                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays);
+                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays, RadianceRecordTimes *times = nullptr);
 
 } // namespace trc

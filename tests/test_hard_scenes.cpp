@@ -1,7 +1,7 @@
 // The hard-scene suite (scenes/hard/): every frame of every scene renders in
 // pt and diffuse mode with finite, non-negative pixels and no invalid sample;
 // the black scene is exactly black; no light leaks through the thin gap.
-#include "radiance/diffuse_mode.h"
+#include "cache_render.h"
 #include "render_util.h"
 #include "test_util.h"
 
@@ -14,15 +14,13 @@ using namespace trc;
 namespace {
 
 FrameResult renderMode(const Scene &scene, bool diffuse, int frame, int size, int spp) {
-    RenderThreads threads(2);
-    Accel accel(scene);
     const RenderSettings rs = test::smallSettings(size, size, spp, 3);
-    if (!diffuse) return renderFrame(accel, frame, rs, nullptr);
-    DiffuseModeSettings ds;
-    ds.gather.pathTracing = rs.pt;
-    ds.gather.pathTracing.bounces = rs.pt.bounces - 1;
-    CacheFrameStats stats;
-    return renderDiffuseFrame(accel, frame, rs, ds, nullptr, stats);
+    if (!diffuse) {
+        RenderThreads threads(2);
+        Accel accel(scene);
+        return renderFrame(accel, frame, rs, nullptr);
+    }
+    return test::renderCacheMode(scene, false, frame, rs);
 }
 
 double meanLuminance(const Image &im) {

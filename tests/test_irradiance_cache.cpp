@@ -2,7 +2,7 @@
 // differences, neighbor clamping, the octree against brute force, the
 // furnace, determinism across thread counts and scale invariance.
 #include "core/threads.h"
-#include "radiance/diffuse_mode.h"
+#include "cache_render.h"
 #include "radiance/irradiance_cache.h"
 #include "radiance/weights.h"
 #include "gradient_scene.h"
@@ -167,18 +167,12 @@ namespace {
 
 FrameResult renderDiffuse(const Scene &scene, int threads, int size, int spp, int bounces, std::vector<IrradianceRecord> *records = nullptr,
                           float accuracy = 1.0f) {
-    RenderThreads t(threads);
-    Accel accel(scene);
-    RenderSettings rs;
-    rs.width = rs.height = size;
-    rs.spp = spp;
-    rs.pt.bounces = bounces;
-    DiffuseModeSettings ds;
-    ds.cache.accuracy = accuracy;
-    ds.gather.pathTracing = rs.pt;
-    ds.gather.pathTracing.bounces = bounces - 1;
-    CacheFrameStats stats;
-    return renderDiffuseFrame(accel, 0, rs, ds, nullptr, stats, records);
+    CacheModeSettings cs;
+    cs.cache.accuracy = accuracy;
+    FrameRecords out;
+    FrameResult result = test::renderCacheMode(scene, false, 0, test::smallSettings(size, size, spp, bounces), cs, threads, &out);
+    if (records) *records = out.irradiance;
+    return result;
 }
 
 } // namespace

@@ -1,0 +1,51 @@
+// trc's cache modes: irradiance caching (diffuse mode) and radiance caching
+// (radiance mode) at the camera hits. Records are placed before shading in
+// coarse-to-fine passes over the image (an overture), computed in parallel and
+// inserted in a fixed order, so the image does not depend on the thread count.
+// Then every pixel sample gets direct light as in pt plus its material's
+// indirect term (ShadingPlan):
+//   irradiance: diffuse-albedo/pi x the interpolated irradiance (diffuse mode drops glossy lobes);
+//   radiance:   sum_lm lambda_lm f_lm(wo) from interpolated radiance records and the BRDF's SH table;
+//   sampled:    the diffuse term from irradiance records plus one BSDF sample of the glossy term,
+//               path traced with the remaining bounces.
+// A sample with no usable record gets a one-sample path-traced estimate of the same term.
+#pragma once
+
+#include "core/renderer.h"
+#include "radiance/irradiance_cache.h"
+#include "radiance/irradiance_gather.h"
+#include "radiance/radiance_gather.h"
+#include "radiance/shading_plan.h"
+
+namespace trc {
+
+struct CacheModeSettings {
+    CacheSettings cache;          ///< irradiance records
+    CacheSettings radianceCache;  ///< radiance records (the same defaults)
+    GatherSettings gather;
+    PlanSettings plan;            ///< radiance mode: which materials get which records
+    int overtureSpacing = 32;     ///< pixel spacing of the first placement pass, halved each pass down to 1. Default 32.
+};
+
+struct CacheFrameStats {
+    uint64_t recordsCreated = 0;          ///< irradiance records
+    uint64_t radianceRecordsCreated = 0;
+    uint64_t candidatesComputed = 0;      ///< records gathered (both kinds), including those a pass then found redundant
+    LookupCounters lookups;               ///< of the shading pass (fallbacks: samples path traced instead)
+    RadianceRecordTimes radianceTimes;    ///< thread-seconds in SH projection and gradients of radiance records
+    uint64_t pixels = 0;
+    double secondsRecords = 0.0, secondsShading = 0.0;
+    RayCounters recordRays;               ///< rays traced for records (part of the frame's rays)
+};
+
+/// The records a frame made, for debug pictures and tests.
+struct FrameRecords {
+    std::vector<IrradianceRecord> irradiance;
+    std::vector<RadianceRecord> radiance;
+};
+
+/// Renders one frame in a cache mode following `plan` (diffuseShadingPlan or radianceShadingPlan).
+FrameResult renderCacheFrame(Accel &accel, int frame, const RenderSettings &rs, const CacheModeSettings &cs, const ShadingPlan &plan,
+                             ProgressReporter *progress, CacheFrameStats &stats, FrameRecords *recordsOut = nullptr);
+
+} // namespace trc

@@ -14,14 +14,15 @@ namespace trc {
 
 static const CommandSpec &infoSpec() {
     static const CommandSpec spec{"info",
-                                  "SCENE.json [--json] [--sh-order N] [--sh-tolerance T]",
+                                  "SCENE.json [--json] [--sh-order N] [--sh-tolerance T] [--sh-order-policy lowest|fixed]",
                                   "Describes a scene: objects, materials, lights, frames, the effects it calls for\n"
                                   "(glossy materials, what moves, emitters), and the cache plan: per material,\n"
                                   "irradiance records, radiance records of the lowest SH order within the band-limit\n"
                                   "tolerance, or per-pixel sampling of its glossy term.",
                                   {{"json", "", "", "print JSON instead of text"},
                                    {"sh-order", "N", "20", "highest SH order radiance records may use (1..30)"},
-                                   {"sh-tolerance", "T", "0.05", "largest band-limit error a radiance record may leave"}},
+                                   {"sh-tolerance", "T", "0.05", "largest band-limit error a radiance record may leave"},
+                                   {"sh-order-policy", "lowest|fixed", "lowest", "each glossy material's lowest adequate order, or --sh-order for all"}},
                                   1};
     return spec;
 }
@@ -108,7 +109,7 @@ int infoCommand(const std::vector<std::string> &argv) {
     const Scene scene = loadScene(args.positionals[0]);
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
     PlanSettings settings;
-    for (const char *name : {"sh-order", "sh-tolerance"})
+    for (const char *name : {"sh-order", "sh-tolerance", "sh-order-policy"})
         if (auto v = args.get(name)) parsePlanOption(name, *v, std::string("trc info: --") + name, settings);
     const std::vector<MaterialPlan> plan = planMaterials(scene, settings);
     const nlohmann::json d = describe(scene, plan);

@@ -26,6 +26,7 @@ const CommandSpec &renderCommandSpec() {
             {"weight", "kappa|ward", "kappa", "cache modes: Tabellion-Lamorlette kappa-max weight or Ward's 1988 weight"},
             {"sh-order", "N", "20", "radiance: highest SH order radiance records may use (1..30)"},
             {"sh-tolerance", "T", "0.05", "radiance: largest band-limit error a radiance record may leave"},
+            {"sh-order-policy", "lowest|fixed", "lowest", "radiance: each glossy material's lowest order within the tolerance (else sampled), or --sh-order for all"},
             {"debug-records", "OUT.png", "", "cache modes: draw the records of the last frame over its image (irradiance red, radiance blue)"},
             {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
             {"resolution", "WxH", "the scene's", "image size"},
@@ -42,7 +43,7 @@ namespace {
 
 /// The options a scene's "render" block may set.
 const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "light-samples", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
-                                        "sh-order", "sh-tolerance", "frames", "seed", "exposure"};
+                                        "sh-order", "sh-tolerance", "sh-order-policy", "frames", "seed", "exposure"};
 
 /// A positive finite number.
 float parsePositive(const std::string &text, const std::string &where) {
@@ -128,7 +129,7 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
         d.cache.weight = s->text == "kappa" ? WeightKind::KappaMax : WeightKind::Ward;
     }
     d.radianceCache = d.cache;
-    for (const char *name : {"sh-order", "sh-tolerance"})
+    for (const char *name : {"sh-order", "sh-tolerance", "sh-order-policy"})
         if (auto s = lookup(scene, args, name)) parsePlanOption(name, s->text, s->where, d.plan);
     if (auto v = args.get("debug-records")) job.debugRecords = *v;
     if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
@@ -149,6 +150,11 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
 void parsePlanOption(const std::string &name, const std::string &text, const std::string &where, PlanSettings &settings) {
     if (name == "sh-order") {
         settings.maxOrder = parseInt(text, where, 1, 30);
+        return;
+    }
+    if (name == "sh-order-policy") {
+        if (text != "lowest" && text != "fixed") throw InputError(where + ": expected lowest or fixed (got '" + text + "')");
+        settings.fixedOrder = text == "fixed";
         return;
     }
     settings.tolerance = parseFloat(text, where);
@@ -174,6 +180,7 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"weight", cache.cache.weight == WeightKind::KappaMax ? "kappa" : "ward"},
             {"sh_order", cache.plan.maxOrder},
             {"sh_tolerance", cache.plan.tolerance},
+            {"sh_order_policy", cache.plan.fixedOrder ? "fixed" : "lowest"},
             {"out", outDir},
             {"quiet", quiet}};
 }

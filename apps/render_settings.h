@@ -39,7 +39,7 @@ nlohmann::json cacheFrameJson(const CacheFrameStats &s);
 /// The shading plan of a cache mode ("diffuse" or "radiance"); radiance builds the BRDF SH tables.
 ShadingPlan shadingPlanFor(const std::string &mode, const Scene &scene, const CacheModeSettings &cs);
 
-/// --sh-order (1..30) and --sh-tolerance (0..1, exclusive) into settings; `where` names each source.
+/// --sh-order (1..30), --sh-tolerance (0..1, exclusive) or --sh-order-policy (lowest|fixed) into settings; `where` names each source.
 void parsePlanOption(const std::string &name, const std::string &text, const std::string &where, PlanSettings &settings);
 
 } // namespace trc

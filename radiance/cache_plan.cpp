@@ -31,7 +31,8 @@ std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &
             mp.kind = CacheKind::Sampled;
             mp.order = settings.maxOrder;
             mp.bandLimitError = err.back();
-            for (int n = 1; n <= settings.maxOrder; ++n)
+            if (settings.fixedOrder) mp.kind = CacheKind::Radiance;
+            for (int n = 1; n <= settings.maxOrder && !settings.fixedOrder; ++n)
                 if (err[size_t(n - 1)] <= settings.tolerance) { // the lowest order that is good enough
                     mp.kind = CacheKind::Radiance;
                     mp.order = n;

@@ -19,6 +19,9 @@ enum class CacheKind { Irradiance, Radiance, Sampled };
 struct PlanSettings {
     int maxOrder = 20;          ///< --sh-order: highest SH order (bands 0..n-1) radiance records may use. Default 20.
     double tolerance = 0.05;    ///< largest band-limit error a record may leave. Default 5%.
+    /// --sh-order-policy fixed: every glossy material gets radiance records of order maxOrder, whatever its
+    /// band-limit error (for studies of the order); default false (lowest adequate order, else sampled).
+    bool fixedOrder = false;
     double maxThetaDeg = 60.0;  ///< the error is the worst over theta_o = 0, 10, ..., this. Default 60 (as trc sh-table).
 };
 

@@ -1,27 +1,29 @@
 #!/usr/bin/env python3
-"""Diffuse mode against pt at equal time, on diffuse pixels.
+"""A cache mode against pt at equal time: diffuse mode on diffuse pixels, radiance mode on the whole image.
 
-    tools/equal_time.py [--scenes A.json,B.json] [--frame F] [--resolution WxH]
-        [--bounces B] [--ref-spp N] [--cache-spp N] [--out DIR] [--trc PATH]
+    tools/equal_time.py [--mode diffuse|radiance] [--pixels diffuse|all] [--scenes A.json,B.json]
+        [--frame F] [--resolution WxH] [--bounces B] [--ref-spp N] [--cache-spp N] [--out DIR] [--trc PATH]
 
 For each scene:
   1. a converged pt reference at --ref-spp (default 4096) samples per pixel;
-  2. diffuse mode at --cache-spp samples per pixel (its direct light needs them; the
+  2. the cache mode at --cache-spp samples per pixel (its direct light needs them; the
      cache itself is per frame): its wall time T_d and relMSE e_d;
   3. pt at the spp whose wall time matches T_d (from a timed 8-spp run): e_pt;
   4. the pt spp (and time) that would reach e_d, from relMSE ~ 1/spp.
 relMSE is trc diff's, mean over pixels of (a - b)^2 / (b^2 + 0.01) on luminance,
-taken over diffuse pixels only: a mask render (the scene with black diffuse
+taken over diffuse pixels only (--pixels diffuse) or every pixel (--pixels all): a mask render (the scene with black diffuse
 materials, its glossy materials turned into red emitters and its emitters into blue
 ones, 4 spp) keeps the pixels that show neither.
 
 Options and defaults:
+  --mode M          diffuse or radiance (default diffuse)
+  --pixels P        diffuse or all (default: diffuse for diffuse mode, all for radiance mode)
   --scenes LIST     comma-separated scenes (default: scenes/cornell-box.json,scenes/diffuse-room.json)
   --frame F         frame (default 0)
   --resolution WxH  image size (default 128x128)
   --bounces B       indirect bounces (default 3)
   --ref-spp N       reference samples per pixel (default 4096)
-  --cache-spp N     diffuse mode's samples per pixel (default 128)
+  --cache-spp N     the cache mode's samples per pixel (default 128)
   --out DIR         renders and table.md (default out/equal-time)
   --trc PATH        trc executable (default build/release/trc)
 
@@ -97,7 +99,9 @@ def relmse(a, b, mask):
 
 
 def main():
-    p = argparse.ArgumentParser(description="diffuse mode against pt at equal time")
+    p = argparse.ArgumentParser(description="a cache mode against pt at equal time")
+    p.add_argument("--mode", choices=["diffuse", "radiance"], default="diffuse")
+    p.add_argument("--pixels", choices=["diffuse", "all"])
     p.add_argument("--scenes", default="scenes/cornell-box.json,scenes/diffuse-room.json")
     p.add_argument("--frame", type=int, default=0)
     p.add_argument("--resolution", default="128x128")
@@ -107,6 +111,7 @@ def main():
     p.add_argument("--out", default="out/equal-time")
     p.add_argument("--trc", default=os.path.join(ROOT, "build/release/trc"))
     a = p.parse_args()
+    pixels = a.pixels or ("diffuse" if a.mode == "diffuse" else "all")
     for s in a.scenes.split(","):
         if not os.path.isfile(s):
             print("equal_time.py: error: %s: no such scene file" % s, file=sys.stderr)
@@ -117,16 +122,18 @@ def main():
         for s in a.scenes.split(","):
             name = os.path.splitext(os.path.basename(s))[0]
             out = os.path.join(a.out, name)
-            mask = diffuse_mask(a.trc, s, a.frame, a.resolution, tmp)
+            mask = diffuse_mask(a.trc, s, a.frame, a.resolution, tmp) if pixels == "diffuse" else None
             ref, _ = render(a.trc, s, os.path.join(out, "reference"), common + ["--mode", "pt", "--spp", str(a.ref_spp), "--seed", "77"])
-            cache, t_d = render(a.trc, s, os.path.join(out, "diffuse"), common + ["--mode", "diffuse", "--spp", str(a.cache_spp)])
+            cache, t_d = render(a.trc, s, os.path.join(out, a.mode), common + ["--mode", a.mode, "--spp", str(a.cache_spp)])
+            if mask is None:
+                mask = np.ones(ref.shape, dtype=bool)
             _, t8 = render(a.trc, s, os.path.join(out, "pt8"), common + ["--mode", "pt", "--spp", "8"])
             spp_eq = max(1, int(round(8 * t_d / t8)))
             pt, t_pt = render(a.trc, s, os.path.join(out, "pt-equal"), common + ["--mode", "pt", "--spp", str(spp_eq)])
             e_d, e_pt = relmse(cache, ref, mask), relmse(pt, ref, mask)
             spp_same_error = spp_eq * e_pt / e_d
             rows.append((name, int(mask.sum()), t_d, e_d, spp_eq, t_pt, e_pt, e_d / e_pt, spp_same_error, t8 / 8 * spp_same_error / t_d))
-    lines = ["| scene | diffuse px | diffuse mode s | relMSE | pt spp at equal time | pt s | pt relMSE | error ratio (cache/pt) | pt spp for cache's error | speed-up at equal error |",
+    lines = ["| scene | %s px | %s mode s | relMSE | pt spp at equal time | pt s | pt relMSE | error ratio (cache/pt) | pt spp for cache's error | speed-up at equal error |" % (pixels, a.mode),
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append("| %s | %d | %.2f | %.3g | %d | %.2f | %.3g | %.2f | %.0f | %.1fx |" % r)

@@ -179,9 +179,11 @@ struct IndirectShader {
         const BrdfShTable &table = plan.tables[sp.materialIndex];
         thread_local std::vector<float> scratch;
         const size_t count = size_t(table.order) * size_t(table.order) * 3;
-        if (scratch.size() < 3 * count) scratch.resize(3 * count);
-        const RadianceInterpolation in = timedLookup(lookups.radiance, [&] { return caches.radiance.interpolate(sp.hit.p, sp.frame.n, table.order, scratch.data()); });
-        if (in.weightSum > 0.0f) return outgoingRadiance(scratch.data(), table, sp.frame, sp.frame.toLocal(sp.wo), scratch.data() + count, lookups);
+        if (scratch.size() < 2 * count) scratch.resize(2 * count);
+        float *local = scratch.data(), *work = scratch.data() + count;
+        const RadianceInterpolation in =
+            timedLookup(lookups.radiance, [&] { return caches.radiance.interpolate(sp.hit.p, sp.frame, table.order, local, work, lookups); });
+        if (in.weightSum > 0.0f) return outgoingRadiance(local, table, sp.frame.toLocal(sp.wo), work);
         ++lookups.radiance.fallbacks;
         return sampledIndirect(accel, emitters, cs.gather.pathTracing, sp, SampledPart::Full, rng, rays);
     }

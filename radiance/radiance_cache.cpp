@@ -41,40 +41,44 @@ uint32_t RadianceCache::insert(RadianceRecord record) {
     return id;
 }
 
-RadianceInterpolation RadianceCache::interpolate(const Point3f &p, const Normal3f &n, int order, float *world) const {
+RadianceInterpolation RadianceCache::interpolate(const Point3f &p, const Frame &F, int order, float *local, float *scratch,
+                                                 LookupCounters &counters) const {
     RadianceInterpolation out;
     const int count = order * order * 3;
-    std::fill(world, world + count, 0.0f);
-    forEachUsable(p, n, [&](uint32_t id, const RadianceRecord &r, float w) {
+    std::fill(local, local + count, 0.0f);
+    std::fill(scratch, scratch + count, 0.0f);
+    bool sameFrame = true; // every record so far has F itself: local sums need no rotation
+    forEachUsable(p, F.n, [&](uint32_t id, const RadianceRecord &r, float w) {
         const WorldRecord &k = world_[id];
         const Vector3f d = p - r.p;
         float ds = k.s.dot(d), dt = k.t.dot(d);
         // Krivanek et al. 2005 eq. 11 translational term; dropped where it would turn the record's irradiance negative.
         if (((k.E + ds * k.dEs + dt * k.dEt) < 0.0f).any()) ds = dt = 0.0f;
-        for (int i = 0; i < count; ++i) world[i] += w * (k.lambda[i] + ds * k.gradS[i] + dt * k.gradT[i]);
+        sameFrame = sameFrame && r.frame.n == F.n && r.frame.s == F.s && r.frame.t == F.t;
+        for (int i = 0; i < count; ++i) scratch[i] += w * (k.lambda[i] + ds * k.gradS[i] + dt * k.gradT[i]);
+        if (sameFrame)
+            for (int i = 0; i < count; ++i) local[i] += w * (r.lambda[size_t(i)] + ds * r.gradS[size_t(i)] + dt * r.gradT[size_t(i)]);
         out.weightSum += w;
         ++out.records;
     });
-    if (out.weightSum > 0.0f)
-        for (int i = 0; i < count; ++i) world[i] /= out.weightSum;
+    if (!(out.weightSum > 0.0f)) return out;
+    const float inv = 1.0f / out.weightSum;
+    if (!sameFrame) { // world sums into F: one rotation
+        const auto t0 = std::chrono::steady_clock::now();
+        shApply(makeShZyzRotation<float>(frameMatrix(F).transpose(), order - 1), scratch, local, 3);
+        counters.rotationSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++counters.rotations;
+    }
+    for (int i = 0; i < count; ++i) local[i] *= inv;
     return out;
 }
 
-Color3f outgoingRadiance(const float *world, const BrdfShTable &table, const Frame &shading, const Vector3f &woLocal, float *scratch,
-                         LookupCounters &counters) {
-    const int order = table.order, count = order * order * 3;
-    const double phiO = std::atan2(double(woLocal.y()), double(woLocal.x()));
-    const double thetaO = std::acos(std::clamp(double(woLocal.z()), -1.0, 1.0));
-    const auto t0 = std::chrono::steady_clock::now();
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(-phiO, Eigen::Vector3d::UnitZ()).toRotationMatrix() * frameMatrix(shading).transpose();
-    shApply(makeShZyzRotation<float>(R, order - 1), world, scratch, 3);
-    counters.rotationSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++counters.rotations;
-    float *f = scratch + count;
-    brdfShCoefficients(table, thetaO, 0.0, f);
+Color3f outgoingRadiance(const float *local, const BrdfShTable &table, const Vector3f &woLocal, float *scratch) {
+    const int n2 = table.order * table.order;
+    brdfShCoefficients(table, std::acos(std::clamp(double(woLocal.z()), -1.0, 1.0)), std::atan2(double(woLocal.y()), double(woLocal.x())), scratch);
     Eigen::Array3d L = Eigen::Array3d::Zero();
-    for (int i = 0; i < order * order; ++i)
-        for (int c = 0; c < 3; ++c) L[c] += double(scratch[i * 3 + c]) * double(f[i * 3 + c]);
+    for (int i = 0; i < n2; ++i)
+        for (int c = 0; c < 3; ++c) L[c] += double(local[i * 3 + c]) * double(scratch[i * 3 + c]);
     return L.max(0.0).cast<float>();
 }
 

@@ -6,8 +6,10 @@
 // (and its gradients), at insertion. Because D is a homomorphism,
 //   sum_k w_k D(F_p^T F_k) [lambda_k + grad] = D(F_p^T) sum_k w_k D(F_k) [lambda_k + grad],
 // so the interpolation of Krivanek et al. 2005 (eq. 11) is a weighted sum in world space followed by
-// ONE rotation per lookup, exactly equal to rotating every record; the rotation is fused with the
-// z-rotation that brings the BRDF table to the view's azimuth.
+// ONE rotation per lookup, exactly equal to rotating every record. Where every usable record has the
+// shading point's own frame (flat surfaces: the frame is a function of the normal alone), D(F_p^T F_k) = I
+// and the local coefficients are summed with no rotation at all. The view's azimuth is then reached by
+// the BRDF table's z-rotation (O(n^2)).
 #pragma once
 
 #include "brdf/brdf_sh_table.h"
@@ -29,11 +31,12 @@ public:
     /// Adds a record (radius set); stores its world-space copy. Returns its index.
     uint32_t insert(RadianceRecord record);
 
-    /// World-space coefficients of incoming radiance at (p, n), bands 0..order-1 (order <= the records'),
-    /// into world[shIndex(l, m) * 3 + c]: sum_k w_k [L_k + (s_k.dp) dL_k/ds + (t_k.dp) dL_k/dt] / sum_k w_k.
+    /// Coefficients of incoming radiance at p in the shading frame F, bands 0..order-1 (order <= the records'),
+    /// into local[shIndex(l, m) * 3 + c]: D(F^T F_k) sum_k w_k [L_k + (s_k.dp) dL_k/ds + (t_k.dp) dL_k/dt] / sum_k w_k.
     /// A record's gradient term is dropped where it would make the irradiance the record implies
-    /// about its own normal negative. world is zero when no record is usable.
-    RadianceInterpolation interpolate(const Point3f &p, const Normal3f &n, int order, float *world) const;
+    /// about its own normal negative. local is zero when no record is usable. scratch holds order^2 * 3
+    /// floats. The rotation (none when every record shares F) is counted and timed in counters.
+    RadianceInterpolation interpolate(const Point3f &p, const Frame &F, int order, float *local, float *scratch, LookupCounters &counters) const;
 
 private:
     /// A record in world space: D(F_k) lambda_k and its gradients, with the tangents they go with and
@@ -46,11 +49,9 @@ private:
     std::vector<WorldRecord> world_;
 };
 
-/// L_o(wo) = sum_lm lambda'_lm f_lm(theta_o, 0), lambda' = D(Rz(-phi_o) F^T) world: the interpolated
-/// coefficients rotated into the shading frame F turned about n to the view's azimuth phi_o (woLocal in F),
-/// against the table's order^2 coefficients. Clamped to >= 0 per channel (SH ringing can go negative).
-/// scratch holds at least 2 table.order^2 * 3 floats. Counts the rotation and its time in counters.
-Color3f outgoingRadiance(const float *world, const BrdfShTable &table, const Frame &shading, const Vector3f &woLocal, float *scratch,
-                         LookupCounters &counters);
+/// L_o(wo) = sum_lm lambda_lm f_lm(theta_o, phi_o) (Krivanek et al. 2005 eq. 4) for coefficients in the
+/// shading frame and woLocal in that frame, the table z-rotated to phi_o. Clamped to >= 0 per channel (SH
+/// ringing can go negative). scratch holds table.order^2 * 3 floats.
+Color3f outgoingRadiance(const float *local, const BrdfShTable &table, const Vector3f &woLocal, float *scratch);
 
 } // namespace trc

@@ -114,12 +114,14 @@ RadianceCache singleRecordCache(RadianceRecord r) {
 }
 
 /// The cache's L_o at (p, F) toward wo.
-Color3f cachedOutgoing(const RadianceCache &cache, const BrdfShTable &table, const Point3f &p, const Frame &F, const Vector3f &wo) {
-    std::vector<float> world(size_t(table.order * table.order) * 3), scratch(world.size() * 2);
+Color3f cachedOutgoing(const RadianceCache &cache, const BrdfShTable &table, const Point3f &p, const Frame &F, const Vector3f &wo,
+                       uint64_t *rotations = nullptr) {
+    std::vector<float> local(size_t(table.order * table.order) * 3), scratch(local.size());
     LookupCounters counters;
-    const RadianceInterpolation in = cache.interpolate(p, F.n, table.order, world.data());
+    const RadianceInterpolation in = cache.interpolate(p, F, table.order, local.data(), scratch.data(), counters);
     REQUIRE(in.weightSum > 0.0f);
-    return outgoingRadiance(world.data(), table, F, F.toLocal(wo), scratch.data(), counters);
+    if (rotations) *rotations = counters.rotations;
+    return outgoingRadiance(local.data(), table, F.toLocal(wo), scratch.data());
 }
 
 /// A record whose strata see the given radiance at distance 1 (no gradients: every stratum the same distance).
@@ -157,7 +159,10 @@ TEST_CASE("radiance lookups are rotation-consistent: a record seen from a rotate
             const Normal3f n = (Eigen::AngleAxisf(tilt, Vector3f(0.6f, 0.0f, 0.8f)) * r.n).normalized();
             const Frame base(n);
             const Frame F(Eigen::AngleAxisf(spin, n) * base.s, Eigen::AngleAxisf(spin, n) * base.t, n);
-            const Color3f viaCache = cachedOutgoing(cache, table, r.p, F, wo), direct = directOutgoing(r, table, F, wo);
+            uint64_t rotations = 0;
+            const Color3f viaCache = cachedOutgoing(cache, table, r.p, F, wo, &rotations), direct = directOutgoing(r, table, F, wo);
+            // The record's own frame needs no rotation; any other frame exactly one (of the world-space sum).
+            CHECK(rotations == (spin == 0.0f && tilt == 0.0f ? 0u : 1u));
             INFO("spin " << spin << " tilt " << tilt << ": cache " << viaCache.transpose() << ", direct " << direct.transpose());
             REQUIRE(direct.maxCoeff() > 0.0f);
             CHECK((viaCache - direct).abs().maxCoeff() <= 2e-5f * direct.maxCoeff());

@@ -20,7 +20,7 @@ const char *kUsage =
     "  render SCENE.json   render frames to EXR + PNG, with stats.json\n"
     "  info SCENE.json     describe a scene and the effects it calls for\n"
     "  diff A.exr B.exr    error of A against the reference B\n"
-    "  compare SCENE.json  diffuse mode next to a converged pt reference, with the error\n"
+    "  compare SCENE.json  diffuse mode, radiance mode and a converged pt reference side by side, with errors\n"
     "  sh-table            Phong exponent and GGX alpha each SH order represents, and its rotation cost\n"
     "  bench NAME          benchmarks (sh: SH rotation and evaluation; pt: traced rays/s against raw Embree)\n"
     "\n"

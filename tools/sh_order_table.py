@@ -38,12 +38,9 @@ def compare(trc, scene, out, args):
 
 
 def sh_seconds(stats):
-    """Thread-seconds of radiance mode in SH rotation, projection and gradients (summed over frames)."""
-    frames = stats.get("radiance_frame_stats") or stats.get("modes", {}).get("radiance", {}).get("frame_stats") or {}
-    if isinstance(frames, dict):
-        frames = [frames]
-    keys = ("thread_seconds_sh_rotation", "thread_seconds_sh_projection", "thread_seconds_sh_gradients")
-    return tuple(sum(f.get(k, 0.0) for f in frames) for k in keys)
+    """Thread-seconds of radiance mode in SH rotation, projection and gradients."""
+    f = stats["modes"]["radiance"]["frame_stats"]
+    return tuple(f[k] for k in ("thread_seconds_sh_rotation", "thread_seconds_sh_projection", "thread_seconds_sh_gradients"))
 
 
 def main():

@@ -23,6 +23,10 @@ struct Similarity {
     /// Normals transform like vectors under a uniform scale (up to length).
     Vector3f normal(const Vector3f &n) const { return (rotation * n).normalized(); }
     Similarity inverse() const;
+    /// The composition: (this * o).point(p) = point(o.point(p)).
+    Similarity operator*(const Similarity &o) const {
+        return Similarity{translate + rotation * (scale * o.translate), (rotation * o.rotation).normalized(), scale * o.scale};
+    }
     /// Row-major 3x4 matrix [R*s | t] as Embree's RTC_FORMAT_FLOAT3X4_ROW_MAJOR wants.
     void toRowMajor3x4(float out[12]) const;
     bool operator==(const Similarity &o) const;

@@ -24,12 +24,6 @@ float pixelFootprint(const Camera &camera, float t, float cosView) {
     return t * camera.pixelAngle() / std::sqrt(std::max(std::abs(cosView), 0.05f));
 }
 
-/// The caches of one frame.
-struct FrameCaches {
-    IrradianceCache irradiance;
-    RadianceCache radiance;
-};
-
 /// Which cache a material's indirect light comes from: radiance records, irradiance records
 /// (also the diffuse term of sampled materials), or none (no diffuse term to cache).
 enum class RecordNeed { None, Irradiance, Radiance };
@@ -54,7 +48,7 @@ std::optional<Placement> placementAt(const Accel &accel, const Camera &camera, c
     const ShadingPoint sp = makeShadingPoint(accel.scene(), hit, -ray.d);
     const RecordNeed need = recordNeed(plan, sp);
     if (need == RecordNeed::None) return std::nullopt;
-    return Placement{RecordPlacement{hit.p, sp.frame.n, sp.ng, pixelFootprint(camera, hit.t, sp.ng.dot(sp.wo))}, need};
+    return Placement{RecordPlacement{hit.p, sp.frame.n, sp.ng, pixelFootprint(camera, hit.t, sp.ng.dot(sp.wo)), hit.object}, need};
 }
 
 /// True when the records already in the cache the placement needs cover it.
@@ -63,10 +57,11 @@ bool covered(const FrameCaches &caches, const Placement &pl) {
     return caches.irradiance.weightSum(pl.at.p, pl.at.n) >= caches.irradiance.settings().minWeight;
 }
 
-/// A gathered record of either kind.
+/// A gathered record of either kind, with its strata and hits when the caller follows records over time.
 struct Candidate {
     std::optional<IrradianceRecord> irradiance;
     std::optional<RadianceRecord> radiance;
+    GatherTrace trace;
 };
 
 /// One placement pass: pixels on the `spacing` grid (not on the coarser one
@@ -74,7 +69,8 @@ struct Candidate {
 /// the records are then inserted in pixel order, skipping those that the
 /// records inserted before them already made redundant.
 void placementPass(const Accel &accel, const Emitters &emitters, const Camera &camera, const RenderSettings &rs, const CacheModeSettings &cs,
-                   const ShadingPlan &plan, int frame, int spacing, bool first, FrameCaches &caches, CacheFrameStats &stats) {
+                   const ShadingPlan &plan, int frame, int spacing, bool first, FrameCaches &caches, CacheFrameStats &stats,
+                   std::vector<PlacedRecord> *placed) {
     std::vector<uint64_t> pixels;
     for (int y = 0; y < rs.height; y += spacing)
         for (int x = 0; x < rs.width; x += spacing)
@@ -89,10 +85,11 @@ void placementPass(const Accel &accel, const Emitters &emitters, const Camera &c
         places[i] = placementAt(accel, camera, plan, px, py, rays);
         if (places[i] && !covered(caches, *places[i])) {
             PCG32 rng = sampleRng(rs.seed ^ kRecordSalt, uint32_t(frame), pixels[i], 0);
+            GatherTrace *trace = placed ? &candidates[i].trace : nullptr;
             if (places[i]->need == RecordNeed::Radiance)
-                candidates[i].radiance = computeRadianceRecord(accel, emitters, cs.gather, plan.borders, places[i]->at, rng, rays, &times);
+                candidates[i].radiance = computeRadianceRecord(accel, emitters, cs.gather, plan.borders, places[i]->at, rng, rays, &times, trace);
             else
-                candidates[i].irradiance = computeIrradianceRecord(accel, emitters, cs.gather, places[i]->at, rng, rays);
+                candidates[i].irradiance = computeIrradianceRecord(accel, emitters, cs.gather, places[i]->at, rng, rays, trace);
         }
         std::lock_guard<std::mutex> lock(mutex);
         stats.recordRays += rays;
@@ -104,12 +101,19 @@ void placementPass(const Accel &accel, const Emitters &emitters, const Camera &c
         if (!c.irradiance && !c.radiance) continue;
         ++stats.candidatesComputed;
         if (covered(caches, *places[i])) continue;
+        PlacedRecord pr;
+        pr.radiance = bool(c.radiance);
         if (c.radiance) {
-            caches.radiance.insert(std::move(*c.radiance));
+            pr.id = caches.radiance.insert(std::move(*c.radiance));
             ++stats.radianceRecordsCreated;
         } else {
-            caches.irradiance.insert(std::move(*c.irradiance));
+            pr.id = caches.irradiance.insert(std::move(*c.irradiance));
             ++stats.recordsCreated;
+        }
+        if (placed) {
+            pr.at = places[i]->at;
+            pr.trace = std::move(c.trace);
+            placed->push_back(std::move(pr));
         }
     }
 }
@@ -202,26 +206,24 @@ struct IndirectShader {
 
 } // namespace
 
-FrameResult renderCacheFrame(Accel &accel, int frame, const RenderSettings &rs, const CacheModeSettings &cs, const ShadingPlan &plan,
-                             ProgressReporter *progress, CacheFrameStats &stats, FrameRecords *recordsOut) {
-    accel.setFrame(float(frame));
-    const Emitters emitters(accel);
-    const Camera camera = frameCamera(accel.scene(), frame, rs);
-    FrameCaches caches{IrradianceCache(accel.bounds(), cs.cache), RadianceCache(accel.bounds(), cs.radianceCache)};
-    const bool indirect = rs.pt.bounces >= 1;
-
+void placeRecords(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
+                  const ShadingPlan &plan, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (indirect) {
+    if (rs.pt.bounces >= 1) {
         int spacing = 1;
         while (spacing * 2 <= cs.overtureSpacing) spacing *= 2;
         for (bool first = true; spacing >= 1; spacing /= 2, first = false)
-            placementPass(accel, emitters, camera, rs, cs, plan, frame, spacing, first, caches, stats);
+            placementPass(accel, emitters, camera, rs, cs, plan, frame, spacing, first, caches, stats, placed);
     }
-    stats.secondsRecords = secondsSince(t0);
+    stats.secondsRecords += secondsSince(t0);
+}
 
-    // Final pass: only interpolation. Direct light (and emitters seen directly) as pt with no bounces.
+FrameResult shadeFrame(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
+                       const ShadingPlan &plan, const FrameCaches &caches, ProgressReporter *progress, CacheFrameStats &stats) {
+    // Only interpolation. Direct light (and emitters seen directly) as pt with no bounces.
     PathTracerSettings direct = rs.pt;
     direct.bounces = 0;
+    const bool indirect = rs.pt.bounces >= 1;
     const IndirectShader shadeIndirect{accel, emitters, cs, plan, caches};
     const auto t1 = std::chrono::steady_clock::now();
     FrameResult result = renderImage(camera, frame, rs, progress, [&](const Ray &ray, PCG32 &rng, RayCounters &rays, LookupCounters &lookups) {
@@ -237,6 +239,17 @@ FrameResult renderCacheFrame(Accel &accel, int frame, const RenderSettings &rs, 
     stats.pixels = uint64_t(rs.width) * uint64_t(rs.height);
     result.rays += stats.recordRays;
     stats.lookups = result.lookups;
+    return result;
+}
+
+FrameResult renderCacheFrame(Accel &accel, int frame, const RenderSettings &rs, const CacheModeSettings &cs, const ShadingPlan &plan,
+                             ProgressReporter *progress, CacheFrameStats &stats, FrameRecords *recordsOut) {
+    accel.setFrame(float(frame));
+    const Emitters emitters(accel);
+    const Camera camera = frameCamera(accel.scene(), frame, rs);
+    FrameCaches caches(accel.bounds(), cs);
+    placeRecords(accel, emitters, camera, frame, rs, cs, plan, caches, stats);
+    FrameResult result = shadeFrame(accel, emitters, camera, frame, rs, cs, plan, caches, progress, stats);
     if (recordsOut) {
         recordsOut->irradiance = caches.irradiance.records();
         recordsOut->radiance = caches.radiance.records();

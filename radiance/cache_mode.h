@@ -12,8 +12,10 @@
 #pragma once
 
 #include "core/renderer.h"
+#include "core/camera.h"
 #include "radiance/irradiance_cache.h"
 #include "radiance/irradiance_gather.h"
+#include "radiance/radiance_cache.h"
 #include "radiance/radiance_gather.h"
 #include "radiance/shading_plan.h"
 
@@ -43,6 +45,30 @@ struct FrameRecords {
     std::vector<IrradianceRecord> irradiance;
     std::vector<RadianceRecord> radiance;
 };
+
+/// The caches of one frame.
+struct FrameCaches {
+    IrradianceCache irradiance;
+    RadianceCache radiance;
+    FrameCaches(const Eigen::AlignedBox3f &bounds, const CacheModeSettings &cs) : irradiance(bounds, cs.cache), radiance(bounds, cs.radianceCache) {}
+};
+
+/// A record a placement pass inserted, with what the temporal cache needs to follow it.
+struct PlacedRecord {
+    bool radiance = false;         ///< which cache holds it
+    uint32_t id = 0;               ///< its index there
+    RecordPlacement at;
+    GatherTrace trace;             ///< its gathered strata and their hits
+};
+
+/// The placement passes of one frame (accel at that frame): records where `caches` lack coverage.
+/// placed, when given, receives every inserted record with its strata and hits, in insertion order.
+void placeRecords(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
+                  const ShadingPlan &plan, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed = nullptr);
+
+/// The shading pass of one frame from the caches: direct light plus each material's indirect term.
+FrameResult shadeFrame(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
+                       const ShadingPlan &plan, const FrameCaches &caches, ProgressReporter *progress, CacheFrameStats &stats);
 
 /// Renders one frame in a cache mode following `plan` (diffuseShadingPlan or radianceShadingPlan).
 FrameResult renderCacheFrame(Accel &accel, int frame, const RenderSettings &rs, const CacheModeSettings &cs, const ShadingPlan &plan,

@@ -7,8 +7,9 @@
 namespace trc {
 
 void gatherStrata(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at, const Frame &frame,
-                  HemisphereStrata &h, PCG32 &rng, RayCounters &rays) {
+                  HemisphereStrata &h, PCG32 &rng, RayCounters &rays, std::vector<Hit> *hitsOut) {
     stratifiedDirections(h, rng);
+    if (hitsOut) hitsOut->assign(h.dirs.size(), Hit{std::numeric_limits<float>::infinity()});
     const Point3f origin = offsetRayOrigin(at.p, at.ng, accel.sceneScale());
     for (size_t i = 0; i < h.dirs.size(); ++i) {
         const Vector3f d = frame.toWorld(h.dirs[i]);
@@ -22,15 +23,22 @@ void gatherStrata(const Accel &accel, const Emitters &emitters, const GatherSett
         // Distances below one pixel footprint are below what the cache can resolve (and a hit at
         // t = 0 in a concave corner would make the gradients divide by zero): clamp them there.
         h.distance[i] = std::max(hit.t, at.footprint);
+        if (hitsOut) (*hitsOut)[i] = hit;
         h.radiance[i] = radianceFromHit(accel, emitters, settings.pathTracing, ray, hit, false, rng, rays);
     }
 }
 
 IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const RecordPlacement &at,
-                                         PCG32 &rng, RayCounters &rays) {
+                                         PCG32 &rng, RayCounters &rays, GatherTrace *trace) {
     HemisphereStrata h(settings.hemisphere, phiDivisions(settings.hemisphere));
     const Frame frame(at.n);
-    gatherStrata(accel, emitters, settings, at, frame, h, rng, rays);
+    gatherStrata(accel, emitters, settings, at, frame, h, rng, rays, trace ? &trace->hits : nullptr);
+    if (trace) trace->strata = h;
+    return irradianceRecordFromStrata(h, frame, at, settings, sceneExtent(accel));
+}
+
+IrradianceRecord irradianceRecordFromStrata(const HemisphereStrata &h, const Frame &frame, const RecordPlacement &at, const GatherSettings &settings,
+                                            float sceneExtent) {
     const HemisphereEstimate est = estimateHemisphere(h);
     IrradianceRecord r;
     r.p = at.p;
@@ -43,7 +51,7 @@ IrradianceRecord computeIrradianceRecord(const Accel &accel, const Emitters &emi
     r.rotationalGradient = toWorld * est.rotationalGradient;
     r.translationalGradient = toWorld * est.translationalGradient;
     const Color3f gradNorm(r.translationalGradient.col(0).norm(), r.translationalGradient.col(1).norm(), r.translationalGradient.col(2).norm());
-    r.translationalGradient *= setRecordRadius(r, r.E, gradNorm, at.footprint, settings, sceneExtent(accel));
+    r.translationalGradient *= setRecordRadius(r, r.E, gradNorm, at.footprint, settings, sceneExtent);
     return r;
 }
 

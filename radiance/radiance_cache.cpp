@@ -25,7 +25,7 @@ std::vector<float> rotated(const ShZyzRotation<float> &rot, const std::vector<fl
 
 } // namespace
 
-uint32_t RadianceCache::insert(RadianceRecord record) {
+uint32_t RadianceCache::insert(RadianceRecord record, bool clamp) {
     const ShZyzRotation<float> toWorld = makeShZyzRotation<float>(frameMatrix(record.frame), record.order - 1);
     WorldRecord w{rotated(toWorld, record.lambda),
                   rotated(toWorld, record.gradS),
@@ -35,7 +35,7 @@ uint32_t RadianceCache::insert(RadianceRecord record) {
                   impliedIrradiance(record.lambda.data(), record.order),
                   impliedIrradiance(record.gradS.data(), record.order),
                   impliedIrradiance(record.gradT.data(), record.order)};
-    const uint32_t id = RecordCache::insert(std::move(record));
+    const uint32_t id = RecordCache::insert(std::move(record), clamp);
     if (world_.size() <= id) world_.resize(size_t(id) + 1);
     world_[id] = std::move(w);
     return id;

@@ -28,8 +28,8 @@ class RadianceCache : public RecordCache<RadianceRecord> {
 public:
     using RecordCache::RecordCache;
 
-    /// Adds a record (radius set); stores its world-space copy. Returns its index.
-    uint32_t insert(RadianceRecord record);
+    /// Adds a record (radius set); stores its world-space copy. Returns its index. clamp: as RecordCache::insert.
+    uint32_t insert(RadianceRecord record, bool clamp = true);
 
     /// Coefficients of incoming radiance at p in the shading frame F, bands 0..order-1 (order <= the records'),
     /// into local[shIndex(l, m) * 3 + c]: D(F^T F_k) sum_k w_k [L_k + (s_k.dp) dL_k/ds + (t_k.dp) dL_k/dt] / sum_k w_k.

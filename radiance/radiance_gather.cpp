@@ -51,10 +51,12 @@ RadianceRecord radianceRecordFromStrata(const HemisphereStrata &h, const ShBorde
 }
 
 RadianceRecord computeRadianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const ShBorderTable &table,
-                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays, RadianceRecordTimes *times) {
+                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays, RadianceRecordTimes *times, GatherTrace *trace,
+                                     const Frame *givenFrame) {
     HemisphereStrata h(table.layout.M, table.layout.N, StrataKind::UniformSolidAngle);
-    const Frame frame(at.n);
-    gatherStrata(accel, emitters, settings, at, frame, h, rng, rays);
+    const Frame frame = givenFrame ? *givenFrame : Frame(at.n);
+    gatherStrata(accel, emitters, settings, at, frame, h, rng, rays, trace ? &trace->hits : nullptr);
+    if (trace) trace->strata = h;
     return radianceRecordFromStrata(h, table, frame, at, settings, sceneExtent(accel), times);
 }
 

@@ -25,8 +25,10 @@ struct RadianceRecordTimes {
 RadianceRecord radianceRecordFromStrata(const HemisphereStrata &h, const ShBorderTable &table, const Frame &frame, const RecordPlacement &at,
                                         const GatherSettings &settings, float sceneExtent, RadianceRecordTimes *times = nullptr);
 
-/// The record at `at` (table from makeShBorderTable(radianceStrata(settings, order), order)).
+/// The record at `at` (table from makeShBorderTable(radianceStrata(settings, order), order)), in the local
+/// frame `frame` when given (a replacement keeps its predecessor's frame), else Frame(at.n).
 RadianceRecord computeRadianceRecord(const Accel &accel, const Emitters &emitters, const GatherSettings &settings, const ShBorderTable &table,
-                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays, RadianceRecordTimes *times = nullptr);
+                                     const RecordPlacement &at, PCG32 &rng, RayCounters &rays, RadianceRecordTimes *times = nullptr,
+                                     GatherTrace *trace = nullptr, const Frame *frame = nullptr);
 
 } // namespace trc

@@ -35,9 +35,10 @@ template <class Record> class RecordCache {
 public:
     RecordCache(const Eigen::AlignedBox3f &sceneBounds, const CacheSettings &settings) : settings_(settings), octree_(sceneBounds) {}
 
-    /// Adds a record whose radius, rMin, rMax are set; applies neighbor clamping. Returns its index.
-    uint32_t insert(Record record) {
-        if (settings_.neighborClamping) {
+    /// Adds a record whose radius, rMin, rMax are set; applies neighbor clamping (when the settings ask for it
+    /// and clamp is true: records carried over from earlier frames were clamped when they were made). Returns its index.
+    uint32_t insert(Record record, bool clamp = true) {
+        if (clamp && settings_.neighborClamping) {
             // Records whose centres lie within the new record's radius, and those whose radius covers the new record.
             std::vector<uint32_t> near = octree_.queryBall(record.p, record.unclampedRadius);
             octree_.lookup(record.p, [&](uint32_t id) { near.push_back(id); });

@@ -27,7 +27,11 @@ const CommandSpec &renderCommandSpec() {
             {"sh-order", "N", "20", "radiance: highest SH order radiance records may use (1..30)"},
             {"sh-tolerance", "T", "0.05", "radiance: largest band-limit error a radiance record may leave"},
             {"sh-order-policy", "lowest|fixed", "lowest", "radiance: each glossy material's lowest order within the tolerance (else sampled), or --sh-order for all"},
-            {"debug-records", "OUT.png", "", "cache modes: draw the records of the last frame over its image (irradiance red, radiance blue)"},
+            {"temporal", "MODE", "auto", "cache modes: off | lifespan | extrapolated | interpolated | auto (auto: records never expire where only the camera moves or for one frame, else interpolated)"},
+            {"temporal-accuracy", "A", "0.1", "temporal: a^t, the largest relative change of light a record may see in its life"},
+            {"max-lifespan", "N", "20", "temporal: delta_t_max, the longest life of a record in frames"},
+            {"temporal-tau", "l2|irradiance", "l2", "temporal: a radiance record's change as the relative L2 change of its coefficients, or of its irradiance"},
+            {"debug-records", "OUT.png", "", "cache modes: draw the records of the last frame over its image (per frame: irradiance red, radiance blue; temporal: green long to red short life)"},
             {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
             {"resolution", "WxH", "the scene's", "image size"},
             {"threads", "N", "0 = all cores", "render threads"},
@@ -43,7 +47,7 @@ namespace {
 
 /// The options a scene's "render" block may set.
 const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "light-samples", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
-                                        "sh-order", "sh-tolerance", "sh-order-policy", "frames", "seed", "exposure"};
+                                        "sh-order", "sh-tolerance", "sh-order-policy", "temporal", "temporal-accuracy", "max-lifespan", "temporal-tau", "frames", "seed", "exposure"};
 
 /// A positive finite number.
 float parsePositive(const std::string &text, const std::string &where) {
@@ -131,6 +135,13 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     d.radianceCache = d.cache;
     for (const char *name : {"sh-order", "sh-tolerance", "sh-order-policy"})
         if (auto s = lookup(scene, args, name)) parsePlanOption(name, s->text, s->where, d.plan);
+    if (auto s = lookup(scene, args, "temporal")) job.temporal.mode = parseTemporalMode(s->text, s->where);
+    if (auto s = lookup(scene, args, "temporal-accuracy")) job.temporal.accuracy = parsePositive(s->text, s->where);
+    if (auto s = lookup(scene, args, "max-lifespan")) job.temporal.maxLifespan = parseInt(s->text, s->where, 1, 100000);
+    if (auto s = lookup(scene, args, "temporal-tau")) {
+        if (s->text != "l2" && s->text != "irradiance") throw InputError(s->where + ": expected l2 or irradiance (got '" + s->text + "')");
+        job.temporal.tau = s->text == "l2" ? TauKind::L2 : TauKind::Irradiance;
+    }
     if (auto v = args.get("debug-records")) job.debugRecords = *v;
     if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
     if (auto s = lookup(scene, args, "exposure")) job.exposure = parseFloat(s->text, s->where);
@@ -181,6 +192,10 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"sh_order", cache.plan.maxOrder},
             {"sh_tolerance", cache.plan.tolerance},
             {"sh_order_policy", cache.plan.fixedOrder ? "fixed" : "lowest"},
+            {"temporal", temporalModeName(temporal.mode)},
+            {"temporal_accuracy", temporal.accuracy},
+            {"max_lifespan", temporal.maxLifespan},
+            {"temporal_tau", temporal.tau == TauKind::L2 ? "l2" : "irradiance"},
             {"out", outDir},
             {"quiet", quiet}};
 }

@@ -6,6 +6,7 @@
 #include "core/renderer.h"
 #include "core/scene.h"
 #include "radiance/cache_mode.h"
+#include "radiance/temporal.h"
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,7 @@ struct RenderJob {
     std::string mode = "pt";  ///< pt | diffuse | radiance | auto
     RenderSettings render;
     CacheModeSettings cache;           ///< settings of the cache modes (diffuse, radiance)
+    TemporalSettings temporal;         ///< record reuse across frames in the cache modes
     std::string debugRecords;          ///< PNG path for record positions, empty = none
     int firstFrame = 0, lastFrame = 0; ///< inclusive
     int threads = 0;          ///< 0 = all hardware threads

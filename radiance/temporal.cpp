@@ -23,9 +23,11 @@ const char *temporalModeName(TemporalMode mode) {
     return "?";
 }
 
-TemporalMode resolveTemporalMode(TemporalMode mode, bool lightingChanges) {
-    if (mode != TemporalMode::Auto) return mode;
-    return lightingChanges ? TemporalMode::Interpolated : TemporalMode::Lifespan;
+TemporalPlan planTemporal(TemporalMode requested, bool lightingChanges, int frameCount) {
+    if (requested != TemporalMode::Auto) return {requested, false, std::string("--temporal ") + temporalModeName(requested)};
+    if (frameCount <= 1) return {TemporalMode::Lifespan, true, "auto: a single frame, records never expire"};
+    if (!lightingChanges) return {TemporalMode::Lifespan, true, "auto: no object or light moves (the camera may), records never expire"};
+    return {TemporalMode::Interpolated, false, "auto: objects or lights move, interpolated temporal gradients"};
 }
 
 double temporalChange(double y0, double y1, double floor) {

@@ -36,9 +36,17 @@ struct TemporalSettings {
 TemporalMode parseTemporalMode(const std::string &text, const std::string &where);
 const char *temporalModeName(TemporalMode mode);
 
-/// The mode a scene gets: auto resolves to Interpolated when the lighting changes, else to Lifespan with
-/// records that never expire (see neverExpire).
-TemporalMode resolveTemporalMode(TemporalMode mode, bool lightingChanges);
+/// What a job's records do over its frames, and why (trc info and stats.json say it).
+struct TemporalPlan {
+    TemporalMode mode = TemporalMode::Off; ///< never Auto
+    bool neverExpire = false;              ///< nothing changes the light: records live for the whole sequence
+    std::string why;
+};
+
+/// Simulate only what the scene calls for: auto gives records that never expire (no reprojection, no
+/// lifespans) to a single frame or a scene whose lighting never changes (only the camera moves), and
+/// interpolated to the others. An explicit mode is kept.
+TemporalPlan planTemporal(TemporalMode requested, bool lightingChanges, int frameCount);
 
 /// |tau - 1| of a record from its luminance now (y0) and predicted for the next frame (y1), with the floor
 /// of ALGORITHMS.md 1.3: tau = (y1 + floor)/(y0 + floor). Both dark: 0 (no change). Never NaN or Inf

@@ -1,0 +1,424 @@
+#include "radiance/temporal_cache.h"
+
+#include "core/progress.h"
+#include "core/sampling.h"
+#include "radiance/reprojection.h"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <limits>
+#include <optional>
+
+namespace trc {
+
+namespace {
+
+/// The lifespan of records that never expire (auto mode with no lighting change).
+constexpr int kNever = std::numeric_limits<int>::max();
+/// Seed salts of replacements and re-shading, apart from the placement and pixel streams.
+constexpr uint64_t kReplaceSalt = 0x51ed27a3b7c9e1d5ull, kReshadeSalt = 0x2545f4914f6cdd1dull;
+
+double secondsSince(std::chrono::steady_clock::time_point t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+
+/// A record that lives for several frames. Every value it holds (born, estimate) is expressed at its
+/// birth pose: a record on a moving object is carried to frame t by pose(t) * bornPose^-1.
+template <class R> struct Persistent {
+    R born;                     ///< as gathered at t0 (world space at t0)
+    RecordPlacement at;         ///< where it was gathered
+    bool moves = false;         ///< sits on an animated object and follows it
+    Similarity bornPose;        ///< that object's transform at t0
+    int t0 = 0, n = kNever;     ///< birth frame and lifespan
+    std::optional<R> estimate;  ///< the reprojection estimate of its value at t0 + 1
+    int successor = -1;         ///< its replacement at t0 + n (index in the same store)
+    GatherTrace trace;          ///< its gather, until the estimate is made
+    bool aliveAt(int t) const { return t >= t0 && (n == kNever || t - t0 < n); }
+};
+
+// ---- What differs between the record kinds, as overloads.
+
+void moveSupport(RecordSupport &r, const Similarity &d) {
+    r.p = d.point(r.p);
+    r.n = d.normal(r.n);
+    for (float *len : {&r.radius, &r.unclampedRadius, &r.rMin, &r.rMax, &r.harmonicMeanDistance, &r.minHitDistance}) *len *= d.scale;
+}
+
+Frame movedFrame(const Frame &f, const Similarity &d) { return Frame(d.normal(f.s), d.normal(f.t), d.normal(f.n)); }
+
+IrradianceRecord moved(IrradianceRecord r, const Similarity &d) {
+    moveSupport(r, d);
+    const Matrix3f R = d.rotation.toRotationMatrix();
+    r.rotationalGradient = R * r.rotationalGradient;
+    r.translationalGradient = R * r.translationalGradient / d.scale;
+    return r;
+}
+
+RadianceRecord moved(RadianceRecord r, const Similarity &d) {
+    moveSupport(r, d);
+    r.frame = movedFrame(r.frame, d); // the coefficients stay: they live in the record's frame
+    for (float &g : r.gradS) g /= d.scale;
+    for (float &g : r.gradT) g /= d.scale;
+    return r;
+}
+
+/// a's geometry with values a + s (b - a) (Gautron et al. 2007 temporal gradients; per SH coefficient).
+IrradianceRecord blend(const IrradianceRecord &a, const IrradianceRecord &b, float s) {
+    IrradianceRecord r = a;
+    r.E = (a.E + s * (b.E - a.E)).max(0.0f);
+    r.rotationalGradient = a.rotationalGradient + s * (b.rotationalGradient - a.rotationalGradient);
+    r.translationalGradient = a.translationalGradient + s * (b.translationalGradient - a.translationalGradient);
+    return r;
+}
+
+void blendInto(std::vector<float> &out, const std::vector<float> &a, const std::vector<float> &b, float s) {
+    for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * (b[i] - a[i]);
+}
+
+RadianceRecord blend(const RadianceRecord &a, const RadianceRecord &b, float s) {
+    RadianceRecord r = a;
+    blendInto(r.lambda, a.lambda, b.lambda, s);
+    blendInto(r.gradS, a.gradS, b.gradS, s);
+    blendInto(r.gradT, a.gradT, b.gradT, s);
+    return r;
+}
+
+/// The size of a record's light that its change is measured against (luminance or coefficient norm).
+double magnitude(const IrradianceRecord &r, TauKind) { return luminance(r.E); }
+double magnitude(const RadianceRecord &r, TauKind kind) {
+    if (kind == TauKind::Irradiance) return luminance(impliedIrradiance(r.lambda.data(), r.order));
+    double s = 0.0;
+    for (float v : r.lambda) s += double(v) * double(v);
+    return std::sqrt(s);
+}
+
+/// |tau - 1| between a record and its estimate at the next frame (ALGORITHMS.md 1.2, 1.3, 1.7).
+double change(const IrradianceRecord &a, const IrradianceRecord &b, TauKind, double floor) { return temporalChange(luminance(a.E), luminance(b.E), floor); }
+double change(const RadianceRecord &a, const RadianceRecord &b, TauKind kind, double floor) {
+    if (kind == TauKind::L2) return coefficientChange(a.lambda, b.lambda, floor);
+    return temporalChange(magnitude(a, kind), magnitude(b, kind), floor);
+}
+
+Frame recordFrame(const IrradianceRecord &r) { return Frame(r.n); }
+Frame recordFrame(const RadianceRecord &r) { return r.frame; }
+
+/// One frame's scene state and what the steps of a frame share.
+struct FrameContext {
+    const Accel &accel;
+    const Emitters &emitters;
+    const Camera &camera;
+    const ShadingPlan &plan;
+    const TemporalJob &job;
+    int frame;
+};
+
+IrradianceRecord fromStrata(const IrradianceRecord &, const HemisphereStrata &h, const Frame &f, const RecordPlacement &at, const FrameContext &c) {
+    return irradianceRecordFromStrata(h, f, at, c.job.cache.gather, sceneExtent(c.accel));
+}
+RadianceRecord fromStrata(const RadianceRecord &, const HemisphereStrata &h, const Frame &f, const RecordPlacement &at, const FrameContext &c) {
+    return radianceRecordFromStrata(h, c.plan.borders, f, at, c.job.cache.gather, sceneExtent(c.accel));
+}
+
+IrradianceRecord gatherAt(const IrradianceRecord &, const RecordPlacement &at, const Frame &, const FrameContext &c, PCG32 &rng, RayCounters &rays,
+                          GatherTrace *trace) {
+    return computeIrradianceRecord(c.accel, c.emitters, c.job.cache.gather, at, rng, rays, trace);
+}
+RadianceRecord gatherAt(const RadianceRecord &, const RecordPlacement &at, const Frame &frame, const FrameContext &c, PCG32 &rng, RayCounters &rays,
+                        GatherTrace *trace) {
+    return computeRadianceRecord(c.accel, c.emitters, c.job.cache.gather, c.plan.borders, at, rng, rays, nullptr, trace, &frame);
+}
+
+IrradianceCache &cacheOf(FrameCaches &c, const IrradianceRecord *) { return c.irradiance; }
+RadianceCache &cacheOf(FrameCaches &c, const RadianceRecord *) { return c.radiance; }
+
+// ---- The records of one kind over the sequence.
+
+template <class R> class Store {
+public:
+    std::vector<Persistent<R>> records;
+
+    Similarity pose(const Scene &scene, uint32_t object, int t) const { return scene.objects[object].track.eval(float(t)); }
+
+    /// The transform that carries record p from its birth pose to frame t.
+    Similarity toFrame(const Scene &scene, const Persistent<R> &p, int t) const {
+        return p.moves ? pose(scene, p.at.object, t) * p.bornPose.inverse() : Similarity();
+    }
+
+    /// The record's value at frame t by the temporal mode, placed at frame t.
+    R valueAt(const Scene &scene, const Persistent<R> &p, int t, TemporalMode mode) const {
+        R v = p.born;
+        if (mode == TemporalMode::Extrapolated && p.estimate) v = blend(p.born, *p.estimate, float(t - p.t0));
+        if (mode == TemporalMode::Interpolated && p.successor >= 0) {
+            const Persistent<R> &s = records[size_t(p.successor)];
+            const R next = s.moves ? moved(s.born, p.bornPose * s.bornPose.inverse()) : s.born;
+            v = blend(p.born, next, float(t - p.t0) / float(p.n));
+        }
+        return p.moves ? moved(v, toFrame(scene, p, t)) : v;
+    }
+
+    /// Ends the lives that end at frame t; a record still seen is replaced by a new one at the same point.
+    void expire(const FrameContext &c, TemporalFrameStats &stats) {
+        const Scene &scene = c.accel.scene();
+        std::vector<size_t> due;
+        for (size_t i = 0; i < records.size(); ++i) {
+            const Persistent<R> &p = records[i];
+            if (p.n == kNever || p.t0 + p.n != c.frame) continue;
+            ++stats.expired;
+            if (stillSeen(c, valueAt(scene, p, c.frame, TemporalMode::Lifespan).p)) due.push_back(i);
+        }
+        std::vector<Persistent<R>> fresh(due.size());
+        std::vector<RayCounters> rays(due.size());
+        tbb::parallel_for(size_t(0), due.size(), [&](size_t k) {
+            const Persistent<R> &old = records[due[k]];
+            const Similarity d = toFrame(scene, old, c.frame);
+            Persistent<R> &p = fresh[k];
+            p.at = old.at;
+            p.at.p = d.point(old.at.p);
+            p.at.n = d.normal(old.at.n);
+            p.at.ng = d.normal(old.at.ng);
+            p.moves = old.moves;
+            p.bornPose = old.moves ? pose(scene, old.at.object, c.frame) : Similarity();
+            p.t0 = c.frame;
+            PCG32 rng = sampleRng(c.job.render.seed ^ kReplaceSalt, uint32_t(c.frame), uint64_t(due[k]), 0);
+            p.born = gatherAt(old.born, p.at, movedFrame(recordFrame(old.born), d), c, rng, rays[k], &p.trace);
+        });
+        for (size_t k = 0; k < due.size(); ++k) {
+            records[due[k]].successor = int(records.size());
+            records.push_back(std::move(fresh[k]));
+            stats.cache.recordRays += rays[k];
+            ++stats.replaced;
+            ++stats.created;
+        }
+    }
+
+    /// Inserts the records alive at frame t into the frame's cache, their index there in ids (cache id -> store index).
+    void fill(const FrameContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids, TemporalFrameStats &stats) const {
+        const Scene &scene = c.accel.scene();
+        ids.clear();
+        for (size_t i = 0; i < records.size(); ++i) {
+            const Persistent<R> &p = records[i];
+            if (!p.aliveAt(c.frame)) continue;
+            // Replacements made this frame are clamped against their neighbours like any new record.
+            cacheOf(caches, (R *)nullptr).insert(valueAt(scene, p, c.frame, mode), p.t0 == c.frame);
+            ids.push_back(i);
+            ++stats.alive;
+            if (p.n == kNever) ++stats.neverExpire;
+            else ++stats.lifespanHistogram[size_t(std::min(p.n, int(stats.lifespanHistogram.size())) - 1)];
+        }
+    }
+
+    /// Adopts the records the frame's placement passes made; writes the radii neighbor clamping changed back.
+    void adopt(const FrameContext &c, FrameCaches &caches, std::vector<PlacedRecord> &placed, bool radianceKind, std::vector<size_t> &ids,
+               TemporalFrameStats &stats) {
+        const Scene &scene = c.accel.scene();
+        const auto &cacheRecords = cacheOf(caches, (R *)nullptr).records();
+        for (PlacedRecord &pr : placed) {
+            if (pr.radiance != radianceKind) continue;
+            Persistent<R> p;
+            p.at = pr.at;
+            p.moves = scene.objects[pr.at.object].track.animated();
+            p.bornPose = p.moves ? pose(scene, pr.at.object, c.frame) : Similarity();
+            p.t0 = c.frame;
+            p.born = cacheRecords[pr.id];
+            p.trace = std::move(pr.trace);
+            if (ids.size() <= pr.id) ids.resize(size_t(pr.id) + 1);
+            ids[pr.id] = records.size();
+            records.push_back(std::move(p));
+            ++stats.created;
+            ++stats.alive;
+        }
+        for (size_t id = 0; id < ids.size() && id < cacheRecords.size(); ++id) {
+            Persistent<R> &p = records[ids[id]];
+            const float scale = p.moves ? toFrame(scene, p, c.frame).scale : 1.0f;
+            p.born.radius = cacheRecords[id].radius / scale;
+            p.born.unclampedRadius = cacheRecords[id].unclampedRadius / scale;
+        }
+    }
+
+    /// The lifespans of the records born at frame t, from the reprojection estimate of their light at t + 1.
+    void estimate(const FrameContext &c, const FrameContext *next, TemporalFrameStats &stats) {
+        std::vector<size_t> born;
+        double total = 0.0;
+        for (size_t i = 0; i < records.size(); ++i)
+            if (records[i].t0 == c.frame) {
+                born.push_back(i);
+                total += magnitude(records[i].born, c.job.temporal.tau);
+            }
+        // ALGORITHMS.md 1.3: a floor of 1e-3 x the frame's mean keeps dark records finite.
+        const double floor = std::max(1e-3 * total / double(std::max<size_t>(1, born.size())), 1e-12);
+        std::vector<RayCounters> rays(born.size());
+        tbb::parallel_for(size_t(0), born.size(), [&](size_t k) {
+            Persistent<R> &p = records[born[k]];
+            if (!next || c.job.neverExpire) {
+                p.n = c.job.neverExpire ? kNever : c.job.temporal.maxLifespan;
+            } else {
+                const R est = predicted(c, *next, p, born[k], rays[k]);
+                p.n = lifespan(change(p.born, est, c.job.temporal.tau, floor), c.job.temporal.accuracy, c.job.temporal.maxLifespan);
+                p.estimate = est;
+            }
+            p.trace = GatherTrace();
+        });
+        for (const RayCounters &r : rays) stats.cache.recordRays += r;
+    }
+
+private:
+    /// Frame t's camera sees p: inside the image and not hidden (one ray).
+    static bool stillSeen(const FrameContext &c, const Point3f &p) {
+        float px, py;
+        if (!c.camera.project(p, px, py) || px < 0.0f || py < 0.0f || px >= float(c.job.render.width) || py >= float(c.job.render.height)) return false;
+        const Vector3f v = p - c.camera.eye;
+        const float d = v.norm();
+        Hit hit;
+        return !c.accel.intersect(Ray(c.camera.eye, v / d), hit) || hit.t >= d * (1.0f - 1e-3f) - 1e-4f * c.accel.sceneScale();
+    }
+
+    /// The record's value at t + 1 estimated from its gather at t (ALGORITHMS.md 1.5), at its birth pose.
+    R predicted(const FrameContext &c, const FrameContext &next, const Persistent<R> &p, size_t index, RayCounters &rays) const {
+        const Scene &scene = c.accel.scene();
+        const GatherTrace &tr = p.trace;
+        const Frame frame = recordFrame(p.born);
+        const Similarity step = p.moves ? pose(scene, p.at.object, c.frame + 1) * pose(scene, p.at.object, c.frame).inverse() : Similarity();
+        const Point3f pNext = step.point(p.at.p);
+        std::vector<MovedStratum> content(tr.hits.size());
+        for (size_t i = 0; i < tr.hits.size(); ++i) {
+            const Hit &h = tr.hits[i];
+            content[i].radiance = tr.strata.radiance[i];
+            if (!(h.t < std::numeric_limits<float>::infinity())) continue;
+            const Object &o = scene.objects[h.object];
+            const Similarity d = o.track.animated() ? pose(scene, h.object, c.frame + 1) * pose(scene, h.object, c.frame).inverse() : Similarity();
+            content[i].hit = true;
+            content[i].next = d.point(h.p);
+            if (c.job.lightsMove) content[i].radiance = reshaded(c, next, h, d, p.at.p, pNext, tr.strata.radiance[i], index, i, rays);
+        }
+        const HemisphereStrata h = reprojectStrata(tr.strata.layout(), content, pNext, movedFrame(frame, step), p.at.footprint);
+        RecordPlacement atNext = p.at;
+        atNext.p = pNext;
+        atNext.n = step.normal(p.at.n);
+        const R est = fromStrata(p.born, h, movedFrame(frame, step), atNext, next);
+        return p.moves ? moved(est, step.inverse()) : est;
+    }
+
+    /// A gather hit's radiance with its direct light re-shaded at t + 1: L + D_{t+1}(x') - D_t(x), both by
+    /// the same light samples (shadow rays only), so what does not change cancels exactly.
+    static Color3f reshaded(const FrameContext &c, const FrameContext &next, const Hit &h, const Similarity &d, const Point3f &p, const Point3f &pNext,
+                            const Color3f &L, size_t index, size_t stratum, RayCounters &rays) {
+        const Scene &scene = c.accel.scene();
+        const ShadingPoint now = makeShadingPoint(scene, h, (p - h.p).normalized());
+        if (now.material->isEmitter()) return L;
+        Hit hn = h;
+        hn.p = d.point(h.p);
+        hn.ng = d.normal(h.ng);
+        hn.ns = d.normal(h.ns);
+        const ShadingPoint then = makeShadingPoint(scene, hn, (pNext - hn.p).normalized());
+        const PathTracerSettings &pt = c.job.cache.gather.pathTracing;
+        PCG32 a = sampleRng(c.job.render.seed ^ kReshadeSalt, uint32_t(c.frame), uint64_t(index), uint32_t(stratum)), b = a;
+        const Color3f before = directLight(c.accel, c.emitters, now, pt.mis, pt.lightSamples, a, rays);
+        const Color3f after = directLight(next.accel, next.emitters, then, pt.mis, pt.lightSamples, b, rays);
+        return (L + after - before).max(0.0f);
+    }
+};
+
+/// Both kinds' stores and the frames' statistics of a sequence.
+struct Sequence {
+    Store<IrradianceRecord> irradiance;
+    Store<RadianceRecord> radiance;
+    std::vector<size_t> irradianceIds, radianceIds; ///< frame cache id -> store index, of the frame being built
+
+    void fill(const FrameContext &c, FrameCaches &caches, TemporalMode mode, TemporalFrameStats &stats) {
+        irradiance.fill(c, caches, mode, irradianceIds, stats);
+        radiance.fill(c, caches, mode, radianceIds, stats);
+    }
+
+    std::vector<RecordLife> lives(const Scene &scene, int t) const {
+        std::vector<RecordLife> out;
+        auto add = [&](const auto &store, bool rad) {
+            for (const auto &p : store.records)
+                if (p.aliveAt(t)) out.push_back({store.valueAt(scene, p, t, TemporalMode::Lifespan).p, p.n == kNever ? 0 : p.n, rad});
+        };
+        add(irradiance, false);
+        add(radiance, true);
+        return out;
+    }
+};
+
+/// Pass 1 at frame t (and, in the one-pass modes, the frame's caches for shading).
+void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const TemporalJob &job, int t, Sequence &seq, FrameCaches &caches,
+                 TemporalFrameStats &stats) {
+    accel.setFrame(float(t));
+    const Emitters emitters(accel);
+    const Camera camera = frameCamera(accel.scene(), t, job.render);
+    const FrameContext c{accel, emitters, camera, plan, job, t};
+    seq.irradiance.expire(c, stats);
+    seq.radiance.expire(c, stats);
+    seq.fill(c, caches, job.mode, stats);
+    std::vector<PlacedRecord> placed;
+    placeRecords(accel, emitters, camera, t, job.render, job.cache, plan, caches, stats.cache, &placed);
+    seq.irradiance.adopt(c, caches, placed, false, seq.irradianceIds, stats);
+    seq.radiance.adopt(c, caches, placed, true, seq.radianceIds, stats);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<Emitters> nextEmitters;
+    std::optional<Camera> nextCamera;
+    std::optional<FrameContext> next;
+    if (t < job.lastFrame && !job.neverExpire) {
+        Accel &na = nextAccel ? *nextAccel : accel;
+        if (nextAccel) nextAccel->setFrame(float(t + 1));
+        nextEmitters.emplace(na);
+        nextCamera.emplace(frameCamera(accel.scene(), t + 1, job.render));
+        next.emplace(FrameContext{na, *nextEmitters, *nextCamera, plan, job, t + 1});
+    }
+    seq.irradiance.estimate(c, next ? &*next : nullptr, stats);
+    seq.radiance.estimate(c, next ? &*next : nullptr, stats);
+    stats.secondsEstimate = secondsSince(t0);
+}
+
+FrameResult shade(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, int t, const FrameCaches &caches, TemporalFrameStats &stats) {
+    accel.setFrame(float(t));
+    const Emitters emitters(accel);
+    const Camera camera = frameCamera(accel.scene(), t, job.render);
+    ProgressReporter progress(uint64_t(tileCount(job.render.width, job.render.height)),
+                              "frame " + std::to_string(t) + " (" + std::to_string(t - job.firstFrame + 1) + "/" + std::to_string(job.lastFrame - job.firstFrame + 1) + ")",
+                              job.quiet);
+    FrameResult result = shadeFrame(accel, emitters, camera, t, job.render, job.cache, plan, caches, &progress, stats.cache);
+    progress.done();
+    return result;
+}
+
+} // namespace
+
+void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, const TemporalFrameSink &sink) {
+    Sequence seq;
+    // Re-shading a moving light's effect needs the scene at t and t + 1 at once.
+    std::optional<Accel> next;
+    if (job.lightsMove && !job.neverExpire) next.emplace(accel.scene());
+    const bool twoPass = job.mode == TemporalMode::Interpolated;
+    std::vector<TemporalFrameStats> passOne;
+    ProgressReporter records(uint64_t(job.lastFrame - job.firstFrame + 1), "records (pass 1 of 2)", job.quiet || !twoPass);
+    for (int t = job.firstFrame; t <= job.lastFrame; ++t) {
+        TemporalFrameStats stats;
+        stats.lifespanHistogram.assign(size_t(job.temporal.maxLifespan), 0);
+        FrameCaches caches(accel.bounds(), job.cache);
+        recordsPass(accel, next ? &*next : nullptr, plan, job, t, seq, caches, stats);
+        if (twoPass) {
+            passOne.push_back(stats);
+            records.update(1);
+            continue;
+        }
+        const FrameResult result = shade(accel, plan, job, t, caches, stats);
+        sink(t, result, stats, seq.lives(accel.scene(), t));
+    }
+    records.done();
+    if (!twoPass) return;
+    for (int t = job.firstFrame; t <= job.lastFrame; ++t) {
+        TemporalFrameStats stats = passOne[size_t(t - job.firstFrame)];
+        TemporalFrameStats refill;
+        refill.lifespanHistogram.assign(size_t(job.temporal.maxLifespan), 0);
+        accel.setFrame(float(t));
+        FrameCaches caches(accel.bounds(), job.cache);
+        const Emitters emitters(accel);
+        const Camera camera = frameCamera(accel.scene(), t, job.render);
+        seq.fill(FrameContext{accel, emitters, camera, plan, job, t}, caches, job.mode, refill);
+        const FrameResult result = shade(accel, plan, job, t, caches, stats);
+        sink(t, result, stats, seq.lives(accel.scene(), t));
+    }
+}
+
+} // namespace trc

@@ -3,6 +3,7 @@
 #include "core/progress.h"
 #include "core/sampling.h"
 #include "radiance/reprojection.h"
+#include "radiance/temporal_record.h"
 
 #include <tbb/parallel_for.h>
 
@@ -34,69 +35,6 @@ template <class R> struct Persistent {
     GatherTrace trace;          ///< its gather, until the estimate is made
     bool aliveAt(int t) const { return t >= t0 && (n == kNever || t - t0 < n); }
 };
-
-// ---- What differs between the record kinds, as overloads.
-
-void moveSupport(RecordSupport &r, const Similarity &d) {
-    r.p = d.point(r.p);
-    r.n = d.normal(r.n);
-    for (float *len : {&r.radius, &r.unclampedRadius, &r.rMin, &r.rMax, &r.harmonicMeanDistance, &r.minHitDistance}) *len *= d.scale;
-}
-
-Frame movedFrame(const Frame &f, const Similarity &d) { return Frame(d.normal(f.s), d.normal(f.t), d.normal(f.n)); }
-
-IrradianceRecord moved(IrradianceRecord r, const Similarity &d) {
-    moveSupport(r, d);
-    const Matrix3f R = d.rotation.toRotationMatrix();
-    r.rotationalGradient = R * r.rotationalGradient;
-    r.translationalGradient = R * r.translationalGradient / d.scale;
-    return r;
-}
-
-RadianceRecord moved(RadianceRecord r, const Similarity &d) {
-    moveSupport(r, d);
-    r.frame = movedFrame(r.frame, d); // the coefficients stay: they live in the record's frame
-    for (float &g : r.gradS) g /= d.scale;
-    for (float &g : r.gradT) g /= d.scale;
-    return r;
-}
-
-/// a's geometry with values a + s (b - a) (Gautron et al. 2007 temporal gradients; per SH coefficient).
-IrradianceRecord blend(const IrradianceRecord &a, const IrradianceRecord &b, float s) {
-    IrradianceRecord r = a;
-    r.E = (a.E + s * (b.E - a.E)).max(0.0f);
-    r.rotationalGradient = a.rotationalGradient + s * (b.rotationalGradient - a.rotationalGradient);
-    r.translationalGradient = a.translationalGradient + s * (b.translationalGradient - a.translationalGradient);
-    return r;
-}
-
-void blendInto(std::vector<float> &out, const std::vector<float> &a, const std::vector<float> &b, float s) {
-    for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * (b[i] - a[i]);
-}
-
-RadianceRecord blend(const RadianceRecord &a, const RadianceRecord &b, float s) {
-    RadianceRecord r = a;
-    blendInto(r.lambda, a.lambda, b.lambda, s);
-    blendInto(r.gradS, a.gradS, b.gradS, s);
-    blendInto(r.gradT, a.gradT, b.gradT, s);
-    return r;
-}
-
-/// The size of a record's light that its change is measured against (luminance or coefficient norm).
-double magnitude(const IrradianceRecord &r, TauKind) { return luminance(r.E); }
-double magnitude(const RadianceRecord &r, TauKind kind) {
-    if (kind == TauKind::Irradiance) return luminance(impliedIrradiance(r.lambda.data(), r.order));
-    double s = 0.0;
-    for (float v : r.lambda) s += double(v) * double(v);
-    return std::sqrt(s);
-}
-
-/// |tau - 1| between a record and its estimate at the next frame (ALGORITHMS.md 1.2, 1.3, 1.7).
-double change(const IrradianceRecord &a, const IrradianceRecord &b, TauKind, double floor) { return temporalChange(luminance(a.E), luminance(b.E), floor); }
-double change(const RadianceRecord &a, const RadianceRecord &b, TauKind kind, double floor) {
-    if (kind == TauKind::L2) return coefficientChange(a.lambda, b.lambda, floor);
-    return temporalChange(magnitude(a, kind), magnitude(b, kind), floor);
-}
 
 Frame recordFrame(const IrradianceRecord &r) { return Frame(r.n); }
 Frame recordFrame(const RadianceRecord &r) { return r.frame; }
@@ -191,7 +129,7 @@ public:
     }
 
     /// Inserts the records alive at frame t into the frame's cache, their index there in ids (cache id -> store index).
-    void fill(const FrameContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids, TemporalFrameStats &stats) const {
+    void fill(const FrameContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const {
         const Scene &scene = c.accel.scene();
         ids.clear();
         for (size_t i = 0; i < records.size(); ++i) {
@@ -200,6 +138,13 @@ public:
             // Replacements made this frame are clamped against their neighbours like any new record.
             cacheOf(caches, (R *)nullptr).insert(valueAt(scene, p, c.frame, mode), p.t0 == c.frame);
             ids.push_back(i);
+        }
+    }
+
+    /// Counts the records alive at frame t and their lifespans.
+    void census(int t, TemporalFrameStats &stats) const {
+        for (const Persistent<R> &p : records) {
+            if (!p.aliveAt(t)) continue;
             ++stats.alive;
             if (p.n == kNever) ++stats.neverExpire;
             else ++stats.lifespanHistogram[size_t(std::min(p.n, int(stats.lifespanHistogram.size())) - 1)];
@@ -224,7 +169,6 @@ public:
             ids[pr.id] = records.size();
             records.push_back(std::move(p));
             ++stats.created;
-            ++stats.alive;
         }
         for (size_t id = 0; id < ids.size() && id < cacheRecords.size(); ++id) {
             Persistent<R> &p = records[ids[id]];
@@ -276,19 +220,12 @@ private:
         const Scene &scene = c.accel.scene();
         const GatherTrace &tr = p.trace;
         const Frame frame = recordFrame(p.born);
-        const Similarity step = p.moves ? pose(scene, p.at.object, c.frame + 1) * pose(scene, p.at.object, c.frame).inverse() : Similarity();
+        const Similarity step = p.moves ? objectStep(scene, p.at.object, c.frame) : Similarity();
         const Point3f pNext = step.point(p.at.p);
-        std::vector<MovedStratum> content(tr.hits.size());
-        for (size_t i = 0; i < tr.hits.size(); ++i) {
-            const Hit &h = tr.hits[i];
-            content[i].radiance = tr.strata.radiance[i];
-            if (!(h.t < std::numeric_limits<float>::infinity())) continue;
-            const Object &o = scene.objects[h.object];
-            const Similarity d = o.track.animated() ? pose(scene, h.object, c.frame + 1) * pose(scene, h.object, c.frame).inverse() : Similarity();
-            content[i].hit = true;
-            content[i].next = d.point(h.p);
-            if (c.job.lightsMove) content[i].radiance = reshaded(c, next, h, d, p.at.p, pNext, tr.strata.radiance[i], index, i, rays);
-        }
+        std::vector<MovedStratum> content = moveGather(scene, tr, c.frame);
+        if (c.job.lightsMove)
+            for (size_t i = 0; i < content.size(); ++i)
+                if (content[i].hit) content[i].radiance = reshaded(c, next, tr.hits[i], content[i].next, p.at.p, pNext, tr.strata.radiance[i], index, i, rays);
         const HemisphereStrata h = reprojectStrata(tr.strata.layout(), content, pNext, movedFrame(frame, step), p.at.footprint);
         RecordPlacement atNext = p.at;
         atNext.p = pNext;
@@ -299,13 +236,14 @@ private:
 
     /// A gather hit's radiance with its direct light re-shaded at t + 1: L + D_{t+1}(x') - D_t(x), both by
     /// the same light samples (shadow rays only), so what does not change cancels exactly.
-    static Color3f reshaded(const FrameContext &c, const FrameContext &next, const Hit &h, const Similarity &d, const Point3f &p, const Point3f &pNext,
+    static Color3f reshaded(const FrameContext &c, const FrameContext &next, const Hit &h, const Point3f &hNext, const Point3f &p, const Point3f &pNext,
                             const Color3f &L, size_t index, size_t stratum, RayCounters &rays) {
         const Scene &scene = c.accel.scene();
         const ShadingPoint now = makeShadingPoint(scene, h, (p - h.p).normalized());
         if (now.material->isEmitter()) return L;
+        const Similarity d = objectStep(scene, h.object, c.frame);
         Hit hn = h;
-        hn.p = d.point(h.p);
+        hn.p = hNext;
         hn.ng = d.normal(h.ng);
         hn.ns = d.normal(h.ns);
         const ShadingPoint then = makeShadingPoint(scene, hn, (pNext - hn.p).normalized());
@@ -323,16 +261,19 @@ struct Sequence {
     Store<RadianceRecord> radiance;
     std::vector<size_t> irradianceIds, radianceIds; ///< frame cache id -> store index, of the frame being built
 
-    void fill(const FrameContext &c, FrameCaches &caches, TemporalMode mode, TemporalFrameStats &stats) {
-        irradiance.fill(c, caches, mode, irradianceIds, stats);
-        radiance.fill(c, caches, mode, radianceIds, stats);
+    void fill(const FrameContext &c, FrameCaches &caches, TemporalMode mode) {
+        irradiance.fill(c, caches, mode, irradianceIds);
+        radiance.fill(c, caches, mode, radianceIds);
     }
 
     std::vector<RecordLife> lives(const Scene &scene, int t) const {
         std::vector<RecordLife> out;
         auto add = [&](const auto &store, bool rad) {
-            for (const auto &p : store.records)
-                if (p.aliveAt(t)) out.push_back({store.valueAt(scene, p, t, TemporalMode::Lifespan).p, p.n == kNever ? 0 : p.n, rad});
+            for (size_t i = 0; i < store.records.size(); ++i) {
+                const auto &p = store.records[i];
+                if (p.aliveAt(t))
+                    out.push_back({store.valueAt(scene, p, t, TemporalMode::Lifespan).p, p.n == kNever ? 0 : p.n, rad, uint32_t(i), p.at.object, p.moves});
+            }
         };
         add(irradiance, false);
         add(radiance, true);
@@ -349,7 +290,7 @@ void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const 
     const FrameContext c{accel, emitters, camera, plan, job, t};
     seq.irradiance.expire(c, stats);
     seq.radiance.expire(c, stats);
-    seq.fill(c, caches, job.mode, stats);
+    seq.fill(c, caches, job.mode);
     std::vector<PlacedRecord> placed;
     placeRecords(accel, emitters, camera, t, job.render, job.cache, plan, caches, stats.cache, &placed);
     seq.irradiance.adopt(c, caches, placed, false, seq.irradianceIds, stats);
@@ -368,6 +309,8 @@ void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const 
     seq.irradiance.estimate(c, next ? &*next : nullptr, stats);
     seq.radiance.estimate(c, next ? &*next : nullptr, stats);
     stats.secondsEstimate = secondsSince(t0);
+    seq.irradiance.census(t, stats);
+    seq.radiance.census(t, stats);
 }
 
 FrameResult shade(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, int t, const FrameCaches &caches, TemporalFrameStats &stats) {
@@ -409,13 +352,11 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
     if (!twoPass) return;
     for (int t = job.firstFrame; t <= job.lastFrame; ++t) {
         TemporalFrameStats stats = passOne[size_t(t - job.firstFrame)];
-        TemporalFrameStats refill;
-        refill.lifespanHistogram.assign(size_t(job.temporal.maxLifespan), 0);
         accel.setFrame(float(t));
         FrameCaches caches(accel.bounds(), job.cache);
         const Emitters emitters(accel);
         const Camera camera = frameCamera(accel.scene(), t, job.render);
-        seq.fill(FrameContext{accel, emitters, camera, plan, job, t}, caches, job.mode, refill);
+        seq.fill(FrameContext{accel, emitters, camera, plan, job, t}, caches, job.mode);
         const FrameResult result = shade(accel, plan, job, t, caches, stats);
         sink(t, result, stats, seq.lives(accel.scene(), t));
     }

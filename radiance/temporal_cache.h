@@ -37,6 +37,9 @@ struct RecordLife {
     Point3f p;
     int lifespan = 0;
     bool radiance = false;
+    uint32_t id = 0;     ///< the record's index among the sequence's records of its kind
+    uint32_t object = 0; ///< the object it sits on
+    bool moves = false;  ///< it follows that object's animation
 };
 
 struct TemporalJob {

@@ -24,3 +24,37 @@ inline FrameResult renderCacheMode(const Scene &scene, bool radiance, int frame,
 }
 
 } // namespace trc::test
+
+#include "radiance/effects.h"
+#include "radiance/temporal_cache.h"
+
+namespace trc::test {
+
+/// One frame of a temporal sequence as the tests see it.
+struct SequenceFrame {
+    Image image;
+    TemporalFrameStats stats;
+    std::vector<RecordLife> lives;
+};
+
+/// Frames first..last in a cache mode with record reuse by `mode` (Auto: as trc render plans it).
+inline std::vector<SequenceFrame> renderTemporal(const Scene &scene, bool radiance, int first, int last, const RenderSettings &rs, TemporalMode mode,
+                                                int threads = 2, TemporalSettings ts = {}) {
+    RenderThreads t(threads);
+    Accel accel(scene);
+    CacheModeSettings cs;
+    cs.gather.pathTracing = rs.pt;
+    cs.gather.pathTracing.bounces = std::max(0, rs.pt.bounces - 1);
+    const ShadingPlan plan = radiance ? radianceShadingPlan(scene, planMaterials(scene, cs.plan), cs.gather) : diffuseShadingPlan(scene);
+    const Effects e = analyzeEffects(scene);
+    const TemporalPlan tp = planTemporal(mode, e.lightingChanges(), last - first + 1);
+    ts.mode = mode;
+    TemporalJob job{first, last, rs, cs, ts, tp.mode, tp.neverExpire, e.lightsMove(), true};
+    std::vector<SequenceFrame> out;
+    renderTemporalSequence(accel, plan, job, [&](int, const FrameResult &r, const TemporalFrameStats &s, const std::vector<RecordLife> &l) {
+        out.push_back({r.image, s, l});
+    });
+    return out;
+}
+
+} // namespace trc::test

@@ -87,7 +87,7 @@ ReferenceSpec referenceSpec(const Scene &scene, const RenderJob &job, int refSpp
     rs.spp = refSpp;
     std::ostringstream key;
     key << fileText(scene.path) << "|frame " << job.firstFrame << "|" << rs.width << "x" << rs.height << "|bounces " << rs.pt.bounces << "|seed "
-        << rs.seed << "|spp " << refSpp << "|" << TRC_VERSION;
+        << rs.seed << (rs.staticNoise ? "|static noise" : "|per-frame noise") << "|spp " << refSpp << "|" << TRC_VERSION;
     return {rs, (std::filesystem::path(cacheDir) / (scene.name + "-" + hashHex(key.str()) + ".exr")).string()};
 }
 

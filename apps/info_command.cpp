@@ -4,6 +4,7 @@
 
 #include "radiance/cache_plan.h"
 #include "radiance/effects.h"
+#include "radiance/temporal.h"
 
 #include "core/error.h"
 
@@ -59,7 +60,11 @@ static nlohmann::json describe(const Scene &scene, const std::vector<MaterialPla
             {"materials", byType},
             {"lights", lights},
             {"effects", analyzeEffects(scene).toJson()},
-            {"cache_plan", planToJson(plan)}};
+            {"cache_plan", planToJson(plan)},
+            {"temporal_auto", [&] {
+                 const TemporalPlan t = planTemporal(TemporalMode::Auto, analyzeEffects(scene).lightingChanges(), scene.frames);
+                 return nlohmann::json{{"mode", temporalModeName(t.mode)}, {"never_expire", t.neverExpire}, {"why", t.why}};
+             }()}};
 }
 
 static std::string joined(const std::vector<std::string> &v) {
@@ -100,6 +105,8 @@ static void printText(const Scene &scene, const nlohmann::json &d) {
               << e.movingPointLights << " point light(s))\n"
               << "  moving camera:     " << (e.cameraMoves ? "yes" : "no") << "\n"
               << "  lighting changes:  " << (e.lightingChanges() ? "yes -> temporal record updates" : "no -> records never expire") << "\n"
+              << "  temporal (auto):   " << temporalModeName(planTemporal(TemporalMode::Auto, e.lightingChanges(), scene.frames).mode) << " -- "
+              << planTemporal(TemporalMode::Auto, e.lightingChanges(), scene.frames).why << "\n"
               << "  emitters:          " << (e.hasLight() ? "yes" : "none (the image is black)") << "\n";
 }
 

@@ -36,6 +36,7 @@ const CommandSpec &renderCommandSpec() {
             {"resolution", "WxH", "the scene's", "image size"},
             {"threads", "N", "0 = all cores", "render threads"},
             {"seed", "S", "0", "random seed; the same seed gives the same pixels"},
+            {"noise", "static|per-frame", "static", "pixel samples: the same in every frame (noise does not flicker) or fresh per frame"},
             {"exposure", "STOPS", "0", "exposure of the PNG previews (EXR stays linear)"},
             {"quiet", "", "", "no progress on stderr"},
         },
@@ -47,7 +48,7 @@ namespace {
 
 /// The options a scene's "render" block may set.
 const char *const kSceneRenderKeys[] = {"mode", "spp", "bounces", "mis", "rr-depth", "light-samples", "accuracy", "hemisphere", "min-spacing", "max-spacing", "weight",
-                                        "sh-order", "sh-tolerance", "sh-order-policy", "temporal", "temporal-accuracy", "max-lifespan", "temporal-tau", "frames", "seed", "exposure"};
+                                        "sh-order", "sh-tolerance", "sh-order-policy", "temporal", "temporal-accuracy", "max-lifespan", "temporal-tau", "frames", "seed", "noise", "exposure"};
 
 /// A positive finite number.
 float parsePositive(const std::string &text, const std::string &where) {
@@ -144,6 +145,10 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     }
     if (auto v = args.get("debug-records")) job.debugRecords = *v;
     if (auto s = lookup(scene, args, "seed")) job.render.seed = parseUInt64(s->text, s->where);
+    if (auto s = lookup(scene, args, "noise")) {
+        if (s->text != "static" && s->text != "per-frame") throw InputError(s->where + ": expected static or per-frame (got '" + s->text + "')");
+        job.render.staticNoise = s->text == "static";
+    }
     if (auto s = lookup(scene, args, "exposure")) job.exposure = parseFloat(s->text, s->where);
     if (auto v = args.get("resolution")) parseResolution({*v, "trc render: --resolution"}, job);
     if (auto v = args.get("threads")) job.threads = parseInt(*v, "trc render: --threads", 0, 4096);
@@ -183,6 +188,7 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"resolution", {render.width, render.height}},
             {"threads", effectiveThreads},
             {"seed", render.seed},
+            {"noise", render.staticNoise ? "static" : "per-frame"},
             {"exposure", exposure},
             {"accuracy", cache.cache.accuracy},
             {"hemisphere", cache.gather.hemisphere},

@@ -1,6 +1,7 @@
 // Tile-parallel rendering of one frame with stratified sub-pixel samples and
 // a box filter. Each sample draws from its own generator seeded by
-// (seed, frame, pixel, sample), so the image is bit-identical for any thread count.
+// (seed, frame, pixel, sample) (frame 0 for every frame with static noise), so the image is bit-identical
+// for any thread count.
 #pragma once
 
 #include "core/accel.h"
@@ -20,6 +21,9 @@ struct RenderSettings {
     int width = 256, height = 256;  ///< image size (the scene's unless overridden)
     int spp = 16;                   ///< samples per pixel, default 16
     uint64_t seed = 0;              ///< user seed, default 0
+    /// --noise static: every frame draws the same pixel samples (noise stays put instead of flickering from
+    /// frame to frame); per-frame: fresh samples each frame. Default static. Frame 0 is the same either way.
+    bool staticNoise = true;
     PathTracerSettings pt;
 };
 
@@ -91,7 +95,7 @@ FrameResult renderImage(const Camera &camera, int frame, const RenderSettings &s
                     const uint64_t pixel = uint64_t(y) * uint64_t(settings.width) + uint64_t(x);
                     Color3f sum = Color3f::Zero();
                     for (int s = 0; s < settings.spp; ++s) {
-                        PCG32 rng = sampleRng(settings.seed, uint32_t(frame), pixel, uint32_t(s));
+                        PCG32 rng = sampleRng(settings.seed, settings.staticNoise ? 0u : uint32_t(frame), pixel, uint32_t(s));
                         // Stratum (s % sx, s / sx) of the pixel, jittered.
                         const float px = float(x) + (float(s % sx) + rng.nextFloat()) / float(sx);
                         const float py = float(y) + (float(s / sx) + rng.nextFloat()) / float(sy);

@@ -84,7 +84,7 @@ void placementPass(const Accel &accel, const Emitters &emitters, const Camera &c
         const float px = float(pixels[i] % uint64_t(rs.width)) + 0.5f, py = float(pixels[i] / uint64_t(rs.width)) + 0.5f;
         places[i] = placementAt(accel, camera, plan, px, py, rays);
         if (places[i] && !covered(caches, *places[i])) {
-            PCG32 rng = sampleRng(rs.seed ^ kRecordSalt, uint32_t(frame), pixels[i], 0);
+            PCG32 rng = recordRng(rs, frame, pixels[i]);
             GatherTrace *trace = placed ? &candidates[i].trace : nullptr;
             if (places[i]->need == RecordNeed::Radiance)
                 candidates[i].radiance = computeRadianceRecord(accel, emitters, cs.gather, plan.borders, places[i]->at, rng, rays, &times, trace);
@@ -112,6 +112,7 @@ void placementPass(const Accel &accel, const Emitters &emitters, const Camera &c
         }
         if (placed) {
             pr.at = places[i]->at;
+            pr.pixel = pixels[i];
             pr.trace = std::move(c.trace);
             placed->push_back(std::move(pr));
         }
@@ -205,6 +206,10 @@ struct IndirectShader {
 };
 
 } // namespace
+
+PCG32 recordRng(const RenderSettings &rs, int frame, uint64_t pixel) {
+    return sampleRng(rs.seed ^ kRecordSalt, rs.staticNoise ? 0u : uint32_t(frame), pixel, 0);
+}
 
 void placeRecords(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
                   const ShadingPlan &plan, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {

@@ -58,8 +58,13 @@ struct PlacedRecord {
     bool radiance = false;         ///< which cache holds it
     uint32_t id = 0;               ///< its index there
     RecordPlacement at;
+    uint64_t pixel = 0;            ///< the pixel it was placed at (its random stream)
     GatherTrace trace;             ///< its gathered strata and their hits
 };
+
+/// The random stream of a record placed at `pixel`: the same in every frame with static noise, so a record
+/// regathered at an unchanged place (a temporal replacement) reproduces its predecessor exactly.
+PCG32 recordRng(const RenderSettings &rs, int frame, uint64_t pixel);
 
 /// The placement passes of one frame (accel at that frame): records where `caches` lack coverage.
 /// placed, when given, receives every inserted record with its strata and hits, in insertion order.

@@ -17,8 +17,8 @@ namespace {
 
 /// The lifespan of records that never expire (auto mode with no lighting change).
 constexpr int kNever = std::numeric_limits<int>::max();
-/// Seed salts of replacements and re-shading, apart from the placement and pixel streams.
-constexpr uint64_t kReplaceSalt = 0x51ed27a3b7c9e1d5ull, kReshadeSalt = 0x2545f4914f6cdd1dull;
+/// Seed salt of re-shading, apart from the record and pixel streams.
+constexpr uint64_t kReshadeSalt = 0x2545f4914f6cdd1dull;
 
 double secondsSince(std::chrono::steady_clock::time_point t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 
@@ -27,6 +27,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) { return std::chro
 template <class R> struct Persistent {
     R born;                     ///< as gathered at t0 (world space at t0)
     RecordPlacement at;         ///< where it was gathered
+    uint64_t pixel = 0;         ///< the pixel its first ancestor was placed at: its random stream
     bool moves = false;         ///< sits on an animated object and follows it
     Similarity bornPose;        ///< that object's transform at t0
     int t0 = 0, n = kNever;     ///< birth frame and lifespan
@@ -116,7 +117,8 @@ public:
             p.moves = old.moves;
             p.bornPose = old.moves ? pose(scene, old.at.object, c.frame) : Similarity();
             p.t0 = c.frame;
-            PCG32 rng = sampleRng(c.job.render.seed ^ kReplaceSalt, uint32_t(c.frame), uint64_t(due[k]), 0);
+            p.pixel = old.pixel;
+            PCG32 rng = recordRng(c.job.render, c.frame, old.pixel);
             p.born = gatherAt(old.born, p.at, movedFrame(recordFrame(old.born), d), c, rng, rays[k], &p.trace);
         });
         for (size_t k = 0; k < due.size(); ++k) {
@@ -160,6 +162,7 @@ public:
             if (pr.radiance != radianceKind) continue;
             Persistent<R> p;
             p.at = pr.at;
+            p.pixel = pr.pixel;
             p.moves = scene.objects[pr.at.object].track.animated();
             p.bornPose = p.moves ? pose(scene, pr.at.object, c.frame) : Similarity();
             p.t0 = c.frame;

@@ -30,7 +30,7 @@ const CommandSpec &renderCommandSpec() {
             {"temporal", "MODE", "auto", "cache modes: off | lifespan | extrapolated | interpolated | auto (auto: records never expire where only the camera moves or for one frame, else interpolated)"},
             {"temporal-accuracy", "A", "0.1", "temporal: a^t, the largest relative change of light a record may see in its life"},
             {"max-lifespan", "N", "20", "temporal: delta_t_max, the longest life of a record in frames"},
-            {"temporal-tau", "l2|irradiance", "l2", "temporal: a radiance record's change as the relative L2 change of its coefficients, or of its irradiance"},
+            {"temporal-tau", "irradiance|l2", "irradiance", "temporal: a radiance record's change as that of the irradiance it implies, or the relative L2 change of its coefficients"},
             {"debug-records", "OUT.png", "", "cache modes: draw the records of the last frame over its image (per frame: irradiance red, radiance blue; temporal: green long to red short life)"},
             {"frames", "A:B", "all", "frames A through B inclusive, or one frame A"},
             {"resolution", "WxH", "the scene's", "image size"},

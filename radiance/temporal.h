@@ -30,7 +30,9 @@ struct TemporalSettings {
     float accuracy = 0.1f;
     /// --max-lifespan delta_t_max in frames: the prediction looks one frame ahead only. Default 20.
     int maxLifespan = 20;
-    TauKind tau = TauKind::L2; ///< --temporal-tau for radiance records, default l2
+    /// --temporal-tau for radiance records, default irradiance (on glossy-spheres, 60 frames: 31% fewer records than
+    /// l2 at the same flicker and relMSE, README).
+    TauKind tau = TauKind::Irradiance;
 };
 
 TemporalMode parseTemporalMode(const std::string &text, const std::string &where);

@@ -66,7 +66,8 @@ def main():
     for s in a.scenes.split(","):
         name = os.path.splitext(os.path.basename(s))[0]
         ref = os.path.join(a.out, name, "reference")
-        if not os.path.isfile(os.path.join(ref, "stats.json")):
+        first, last = (int(x) for x in a.frames.split(":"))
+        if not all(os.path.isfile(os.path.join(ref, "frame_%04d.exr" % f)) for f in range(first, last + 1)):
             render(a.trc, s, ref, common + ["--mode", "pt", "--spp", str(a.ref_spp), "--seed", "77"])
         base = None
         for t in a.temporal.split(","):

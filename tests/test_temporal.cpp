@@ -138,12 +138,12 @@ TEST_CASE("the reprojection estimate of next frame's irradiance beats assuming n
         const double changeTrue = std::abs(double(truth.E.x() - now.E.x())), errEst = std::abs(double(est.E.x() - truth.E.x()));
         INFO("frame " << t << ": E(t) " << now.E.x() << ", E(t+1) " << truth.E.x() << ", estimate " << est.E.x());
         REQUIRE(changeTrue > 0.02 * double(now.E.x())); // the ball changes the light noticeably
-        CHECK(errEst < 0.65 * changeTrue);               // measured 5-60% per frame
+        CHECK(errEst < 0.65 * changeTrue);               // measured 2-39% per frame
         sumChange += changeTrue;
         sumError += errEst;
     }
     INFO("total estimate error " << sumError << " against a total change of " << sumChange);
-    CHECK(sumError < 0.25 * sumChange); // measured 15%
+    CHECK(sumError < 0.25 * sumChange); // measured 13%
 }
 
 TEST_CASE("temporal gradients: blending reproduces a linearly changing light exactly, per SH coefficient", "[temporal][gradients]") {

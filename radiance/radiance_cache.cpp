@@ -47,28 +47,34 @@ RadianceInterpolation RadianceCache::interpolate(const Point3f &p, const Frame &
     const int count = order * order * 3;
     std::fill(local, local + count, 0.0f);
     std::fill(scratch, scratch + count, 0.0f);
-    bool sameFrame = true; // every record so far has F itself: local sums need no rotation
+    auto rotate = [&](const Eigen::Matrix3d &R, const float *in, float *to) {
+        const auto t0 = std::chrono::steady_clock::now();
+        shApply(makeShZyzRotation<float>(R, order - 1), in, to, 3);
+        counters.rotationSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++counters.rotations;
+    };
+    // The sum stays in F (local) while every record has F itself; from the first record that does not,
+    // it goes on in world space (scratch), the local part so far rotated there.
+    bool sameFrame = true;
     forEachUsable(p, F.n, [&](uint32_t id, const RadianceRecord &r, float w) {
         const WorldRecord &k = world_[id];
         const Vector3f d = p - r.p;
         float ds = k.s.dot(d), dt = k.t.dot(d);
         // Krivanek et al. 2005 eq. 11 translational term; dropped where it would turn the record's irradiance negative.
         if (((k.E + ds * k.dEs + dt * k.dEt) < 0.0f).any()) ds = dt = 0.0f;
-        sameFrame = sameFrame && r.frame.n == F.n && r.frame.s == F.s && r.frame.t == F.t;
-        for (int i = 0; i < count; ++i) scratch[i] += w * (k.lambda[i] + ds * k.gradS[i] + dt * k.gradT[i]);
-        if (sameFrame)
-            for (int i = 0; i < count; ++i) local[i] += w * (r.lambda[size_t(i)] + ds * r.gradS[size_t(i)] + dt * r.gradT[size_t(i)]);
+        if (sameFrame && !(r.frame.n == F.n && r.frame.s == F.s && r.frame.t == F.t)) {
+            sameFrame = false;
+            if (out.records > 0) rotate(frameMatrix(F), local, scratch);
+        }
+        const std::vector<float> &L = sameFrame ? r.lambda : k.lambda, &gS = sameFrame ? r.gradS : k.gradS, &gT = sameFrame ? r.gradT : k.gradT;
+        float *acc = sameFrame ? local : scratch;
+        for (int i = 0; i < count; ++i) acc[i] += w * (L[size_t(i)] + ds * gS[size_t(i)] + dt * gT[size_t(i)]);
         out.weightSum += w;
         ++out.records;
     });
     if (!(out.weightSum > 0.0f)) return out;
+    if (!sameFrame) rotate(frameMatrix(F).transpose(), scratch, local); // the world sum into F
     const float inv = 1.0f / out.weightSum;
-    if (!sameFrame) { // world sums into F: one rotation
-        const auto t0 = std::chrono::steady_clock::now();
-        shApply(makeShZyzRotation<float>(frameMatrix(F).transpose(), order - 1), scratch, local, 3);
-        counters.rotationSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ++counters.rotations;
-    }
     for (int i = 0; i < count; ++i) local[i] *= inv;
     return out;
 }

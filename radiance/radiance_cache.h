@@ -35,7 +35,8 @@ public:
     /// into local[shIndex(l, m) * 3 + c]: D(F^T F_k) sum_k w_k [L_k + (s_k.dp) dL_k/ds + (t_k.dp) dL_k/dt] / sum_k w_k.
     /// A record's gradient term is dropped where it would make the irradiance the record implies
     /// about its own normal negative. local is zero when no record is usable. scratch holds order^2 * 3
-    /// floats. The rotation (none when every record shares F) is counted and timed in counters.
+    /// floats. The rotations are counted and timed in counters: none when every record shares F, else one
+    /// (two when records sharing F come before the first that does not).
     RadianceInterpolation interpolate(const Point3f &p, const Frame &F, int order, float *local, float *scratch, LookupCounters &counters) const;
 
 private:

@@ -82,6 +82,9 @@ public:
         return p.moves ? pose(scene, p.at.object, t) * p.bornPose.inverse() : Similarity();
     }
 
+    /// Where the record is at frame t.
+    Point3f positionAt(const Scene &scene, const Persistent<R> &p, int t) const { return toFrame(scene, p, t).point(p.born.p); }
+
     /// The record's value at frame t by the temporal mode, placed at frame t.
     R valueAt(const Scene &scene, const Persistent<R> &p, int t, TemporalMode mode) const {
         R v = p.born;
@@ -102,7 +105,7 @@ public:
             const Persistent<R> &p = records[i];
             if (p.n == kNever || p.t0 + p.n != c.frame) continue;
             ++stats.expired;
-            if (stillSeen(c, valueAt(scene, p, c.frame, TemporalMode::Lifespan).p)) due.push_back(i);
+            if (stillSeen(c, positionAt(scene, p, c.frame))) due.push_back(i);
         }
         std::vector<Persistent<R>> fresh(due.size());
         std::vector<RayCounters> rays(due.size());
@@ -275,7 +278,7 @@ struct Sequence {
             for (size_t i = 0; i < store.records.size(); ++i) {
                 const auto &p = store.records[i];
                 if (p.aliveAt(t))
-                    out.push_back({store.valueAt(scene, p, t, TemporalMode::Lifespan).p, p.n == kNever ? 0 : p.n, rad, uint32_t(i), p.at.object, p.moves});
+                    out.push_back({store.positionAt(scene, p, t), p.n == kNever ? 0 : p.n, rad, uint32_t(i), p.at.object, p.moves});
             }
         };
         add(irradiance, false);

@@ -1,5 +1,6 @@
 // End-to-end checks of the trc executable: exit statuses, one-line errors,
 // no partial output, the output files and stats.json.
+#include "run_trc.h"
 #include "test_util.h"
 
 #include <catch2/catch.hpp>
@@ -7,37 +8,12 @@
 
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 using namespace trc;
-
-namespace {
-
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string &path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-Run runTrc(const test::TempDir &dir, const std::string &args) {
-    const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-    const int rc = std::system((std::string(TRC_EXECUTABLE) + " " + args + " >" + out + " 2>" + err).c_str());
-    Run r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
-
-size_t lines(const std::string &s) { return size_t(std::count(s.begin(), s.end(), '\n')); }
-
-} // namespace
+using test::lines;
+using test::Run;
+using test::runTrc;
+using test::slurp;
 
 TEST_CASE("trc render writes EXR, PNG and stats.json", "[cli]") {
     test::TempDir dir;

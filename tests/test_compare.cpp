@@ -1,5 +1,6 @@
 // The labels of comparison pictures (drawLabel) and `trc compare` end to end:
 // its output files, the per-class relMSE in compare.json, and bad input.
+#include "run_trc.h"
 #include "test_util.h"
 
 #include "core/image_label.h"
@@ -9,38 +10,12 @@
 
 #include <cmath>
 #include <sstream>
-#include <sys/wait.h>
 
 using namespace trc;
-
-namespace {
-
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string &path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// Runs trc with `args`, stdout and stderr captured in files of `dir`.
-Run runTrc(const test::TempDir &dir, const std::string &args) {
-    const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-    const int rc = std::system((std::string(TRC_EXECUTABLE) + " " + args + " >" + out + " 2>" + err).c_str());
-    Run r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
-
-size_t lines(const std::string &s) { return size_t(std::count(s.begin(), s.end(), '\n')); }
-
-} // namespace
+using test::lines;
+using test::Run;
+using test::runTrc;
+using test::slurp;
 
 TEST_CASE("drawLabel draws inside its box only", "[compare]") {
     const Color3f grey = Color3f::Constant(0.5f), colour(1.0f, 0.5f, 0.25f);

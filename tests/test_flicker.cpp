@@ -1,4 +1,5 @@
 // The temporal error (flicker) metric of image sequences and trc diff's sequence mode.
+#include "run_trc.h"
 #include "test_util.h"
 
 #include "core/image_metrics.h"
@@ -7,9 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include <sstream>
-#include <sys/wait.h>
 
 using namespace trc;
+using test::Run;
+using test::runTrc;
+using test::slurp;
 
 namespace {
 
@@ -26,24 +29,6 @@ std::vector<Image> ramp(int frames, double offset) {
     std::vector<Image> seq;
     for (int t = 0; t < frames; ++t) seq.push_back(frameOf(4, 3, [&](size_t p, int c) { return 0.1 * t + 0.01 * double(p) + 0.2 * c + offset; }));
     return seq;
-}
-
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string &path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-Run runTrc(const test::TempDir &dir, const std::string &args) {
-    const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-    const int rc = std::system((std::string(TRC_EXECUTABLE) + " " + args + " >" + out + " 2>" + err).c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
 }
 
 void writeSequence(const std::string &dir, const std::vector<Image> &seq, int firstFrame) {

@@ -40,6 +40,8 @@ import tempfile
 import numpy as np
 import OpenEXR
 
+from tool_util import write_table
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LUM = np.array([0.212671, 0.715160, 0.072169])
 
@@ -137,12 +139,7 @@ def main():
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append("| %s | %d | %.2f | %.3g | %d | %.2f | %.3g | %.2f | %.0f | %.1fx |" % r)
-    text = "\n".join(lines) + "\n"
-    os.makedirs(a.out, exist_ok=True)
-    tmp_path = os.path.join(a.out, "table.md.tmp")
-    open(tmp_path, "w").write(text)
-    os.replace(tmp_path, os.path.join(a.out, "table.md"))
-    print(text, end="")
+    write_table(a.out, lines)
     return 0
 
 

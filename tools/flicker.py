@@ -19,7 +19,6 @@ of trc diff --json); --plot writes a plot of e_t over the frames (matplotlib).
 Exit status 0, or 2 on bad input (one line, nothing written).
 """
 
-import argparse
 import json
 import os
 import re
@@ -28,20 +27,10 @@ import sys
 import numpy as np
 import OpenEXR
 
+from tool_util import InputError, Parser
+
 PROG = "flicker.py"
 FRAME = re.compile(r"frame_([0-9]{4,9})\.exr")
-
-
-class InputError(Exception):
-    pass
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse with one error line and exit status 2."""
-
-    def error(self, message):
-        print(f"{PROG}: error: {message}", file=sys.stderr)
-        sys.exit(2)
 
 
 def frame_path(folder, frame):
@@ -146,7 +135,7 @@ def print_text(m, test_dir, ref_dir):
 
 
 def main(argv=None):
-    p = _Parser(prog=PROG, description="Temporal error (flicker) of TEST_DIR's frames against REF_DIR's.")
+    p = Parser(prog=PROG, description="Temporal error (flicker) of TEST_DIR's frames against REF_DIR's.")
     p.add_argument("test_dir", help="folder of frame_NNNN.exr files to judge")
     p.add_argument("ref_dir", help="folder of the reference frame_NNNN.exr files")
     p.add_argument("--plot", metavar="OUT.png", help="write a plot of the per-frame flicker (default: none)")

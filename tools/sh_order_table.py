@@ -28,6 +28,8 @@ import os
 import subprocess
 import sys
 
+from tool_util import write_table
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -74,12 +76,7 @@ def main():
         d = c["modes"]["diffuse"]
         diffuse_row = "| diffuse | - | %.2f | 0 | %.4g | %.4g | - | - | - |" % (d["seconds"], d["relmse_glossy"], d["relmse_all"])
     lines.append(diffuse_row)
-    text = "\n".join(lines) + "\n"
-    os.makedirs(a.out, exist_ok=True)
-    tmp = os.path.join(a.out, "table.md.tmp")
-    open(tmp, "w").write(text)
-    os.replace(tmp, os.path.join(a.out, "table.md"))
-    print(text, end="")
+    write_table(a.out, lines)
     return 0
 
 

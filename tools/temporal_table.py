@@ -30,6 +30,8 @@ import os
 import subprocess
 import sys
 
+from tool_util import write_table
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -85,12 +87,7 @@ def main():
                 name, label, row["records"], row["records"] / b["records"], row["seconds"], b["seconds"] / row["seconds"], row["flicker"],
                 row["flicker"] / b["flicker"], row["relmse"], row["relmse"] / b["relmse"], row["jump"], row["expired"]))
             print(lines[-1], flush=True)
-    text = "\n".join(lines) + "\n"
-    os.makedirs(a.out, exist_ok=True)
-    tmp = os.path.join(a.out, "table.md.tmp")
-    open(tmp, "w").write(text)
-    os.replace(tmp, os.path.join(a.out, "table.md"))
-    print(text, end="")
+    write_table(a.out, lines)
     return 0
 
 

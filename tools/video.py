@@ -25,20 +25,10 @@ import subprocess
 import sys
 import tempfile
 
+from tool_util import InputError, Parser
+
 PROG = "video.py"
 FRAME = re.compile(r"frame_([0-9]{4,9})\.png")
-
-
-class InputError(Exception):
-    pass
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse with one error line and exit status 2."""
-
-    def error(self, message):
-        print(f"{PROG}: error: {message}", file=sys.stderr)
-        sys.exit(2)
 
 
 def positive_float(text):
@@ -95,7 +85,7 @@ def encode(ffmpeg, pngs, fps, out):
 
 
 def main(argv=None):
-    p = _Parser(prog=PROG, description="Turn FRAMES_DIR/frame_NNNN.png into an H.264 MP4 with ffmpeg.")
+    p = Parser(prog=PROG, description="Turn FRAMES_DIR/frame_NNNN.png into an H.264 MP4 with ffmpeg.")
     p.add_argument("frames_dir", help="folder of frame_NNNN.png files (trc render --out)")
     p.add_argument("--out", help="output MP4 (default: FRAMES_DIR/video.mp4)")
     p.add_argument("--fps", type=positive_float, default=30.0, help="frames per second (default: 30)")

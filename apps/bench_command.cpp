@@ -16,6 +16,7 @@ const std::vector<std::pair<std::string, BenchFn>> &benchTable() {
         {"sh", benchSh}, // SH rotation and basis evaluation
         {"pt", benchPt}, // pt rays/s against raw Embree
         {"cache", benchCache}, // irradiance cache lookups: octree against brute force
+        {"frame", benchFrame}, // cache-mode frame time: share inside Embree, rays/s against raw Embree, the rest
     };
     return table;
 }

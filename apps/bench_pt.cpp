@@ -1,21 +1,17 @@
 // `trc bench pt`: traced rays per second of the pt mode on shipped scenes,
 // against Embree's raw throughput for the same numbers of incoherent
 // intersect and occlusion rays in the same scene on the same threads.
+#include "apps/bench_rays.h"
 #include "apps/commands.h"
 #include "apps/options.h"
 
 #include "core/error.h"
 #include "core/renderer.h"
-#include "core/sampling.h"
 #include "core/threads.h"
-
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <iostream>
-#include <sstream>
 
 namespace trc {
 
@@ -46,47 +42,6 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
-}
-
-/// Random incoherent rays in the box: origins uniform inside, directions uniform on the sphere.
-std::vector<Ray> randomRays(const Eigen::AlignedBox3f &box, size_t n, bool segments, uint64_t seed) {
-    std::vector<Ray> rays(n);
-    PCG32 rng(seed, 1);
-    const Vector3f ext = box.sizes();
-    auto point = [&] { return Point3f(box.min() + Vector3f(rng.nextFloat() * ext.x(), rng.nextFloat() * ext.y(), rng.nextFloat() * ext.z())); };
-    for (Ray &r : rays) {
-        const Point3f o = point();
-        if (segments) { // shadow rays: between two random points
-            const Vector3f d = point() - o;
-            const float len = std::max(d.norm(), 1e-6f);
-            r = Ray(o, d / len, len);
-        } else {
-            r = Ray(o, squareToUniformSphere(Point2f(rng.nextFloat(), rng.nextFloat())));
-        }
-    }
-    return rays;
-}
-
-/// Seconds Embree takes for the intersect rays and occlusion rays, in parallel.
-double rawEmbreeSeconds(const Accel &accel, const std::vector<Ray> &intersect, const std::vector<Ray> &occluded) {
-    const auto t0 = std::chrono::steady_clock::now();
-    constexpr size_t kChunk = 4096;
-    tbb::parallel_for(size_t(0), (intersect.size() + kChunk - 1) / kChunk, [&](size_t c) {
-        float t;
-        for (size_t i = c * kChunk; i < std::min(intersect.size(), (c + 1) * kChunk); ++i) accel.intersectDistance(intersect[i], t);
-    });
-    tbb::parallel_for(size_t(0), (occluded.size() + kChunk - 1) / kChunk, [&](size_t c) {
-        for (size_t i = c * kChunk; i < std::min(occluded.size(), (c + 1) * kChunk); ++i) accel.occluded(occluded[i]);
-    });
-    return secondsSince(t0);
-}
-
-std::vector<std::string> splitList(const std::string &s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    for (std::string item; std::getline(ss, item, ',');)
-        if (!item.empty()) out.push_back(item);
-    return out;
 }
 
 } // namespace
@@ -121,9 +76,7 @@ int benchPt(const std::vector<std::string> &argv) {
             const double ptSeconds = secondsSince(t0);
             const uint64_t traced = fr.rays.camera + fr.rays.indirect, shadow = fr.rays.shadow;
             ptRate.push_back(double(traced + shadow) / ptSeconds);
-            const std::vector<Ray> in = randomRays(accel.bounds(), traced, false, 17 + uint64_t(r));
-            const std::vector<Ray> oc = randomRays(accel.bounds(), shadow, true, 91 + uint64_t(r));
-            rawRate.push_back(double(traced + shadow) / rawEmbreeSeconds(accel, in, oc));
+            rawRate.push_back(rawEmbreeRaysPerSecond(accel, traced, shadow, uint64_t(r)));
             if (r == runs - 1)
                 std::printf("%-22s %12llu %14.2f %14.2f %7.0f%%\n", scene.name.c_str(), (unsigned long long)(traced + shadow), median(ptRate) * 1e-6,
                             median(rawRate) * 1e-6, 100.0 * median(ptRate) / median(rawRate));

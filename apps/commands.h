@@ -16,5 +16,6 @@ int benchCommand(const std::vector<std::string> &args);
 int benchSh(const std::vector<std::string> &args);
 int benchPt(const std::vector<std::string> &args);
 int benchCache(const std::vector<std::string> &args);
+int benchFrame(const std::vector<std::string> &args);
 
 } // namespace trc

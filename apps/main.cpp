@@ -22,7 +22,8 @@ const char *kUsage =
     "  diff A.exr B.exr    error of A against the reference B\n"
     "  compare SCENE.json  diffuse mode, radiance mode and a converged pt reference side by side, with errors\n"
     "  sh-table            Phong exponent and GGX alpha each SH order represents, and its rotation cost\n"
-    "  bench NAME          benchmarks (sh: SH rotation and evaluation; pt: traced rays/s against raw Embree)\n"
+    "  bench NAME          benchmarks (sh: SH rotation and evaluation; pt: traced rays/s against raw Embree;\n"
+    "                      frame: where cache-mode frames spend their time, inside Embree and out; cache: lookups)\n"
     "\n"
     "`trc COMMAND --help` lists every option of a command with its default.\n";
 

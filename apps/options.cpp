@@ -100,4 +100,12 @@ uint64_t parseUInt64(const std::string &text, const std::string &where) {
     return uint64_t(v);
 }
 
+std::vector<std::string> splitList(const std::string &text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
 } // namespace trc

@@ -46,5 +46,7 @@ bool printHelpIfAsked(const CommandSpec &spec, const ParsedArgs &args);
 int parseInt(const std::string &text, const std::string &where, int minValue, int maxValue);
 float parseFloat(const std::string &text, const std::string &where);
 uint64_t parseUInt64(const std::string &text, const std::string &where);
+/// The items of a comma-separated list ("a,b,c"), empty items dropped.
+std::vector<std::string> splitList(const std::string &text);
 
 } // namespace trc

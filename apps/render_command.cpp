@@ -1,8 +1,11 @@
 #include "apps/commands.h"
+#include "apps/checkpoint.h"
 #include "apps/render_settings.h"
 
 #include "core/accel.h"
 #include "core/atomic_file.h"
+#include "core/binary_io.h"
+#include "core/content_hash.h"
 #include "core/error.h"
 #include "core/stats.h"
 #include "core/threads.h"
@@ -13,6 +16,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <unistd.h>
 
 namespace trc {
 
@@ -106,6 +111,38 @@ ShadingPlan shadingPlanFor(const std::string &mode, const Scene &scene, const Ca
     return mode == "radiance" ? radianceShadingPlan(scene, planMaterials(scene, cs.plan), cs.gather) : diffuseShadingPlan(scene);
 }
 
+/// The checkpoint --resume continues, after checking that it was made by this job; none when there is none yet.
+static std::optional<Checkpoint> resumePoint(const RenderJob &job, const CheckpointHeader &header) {
+    const std::string path = checkpointPath(job.outDir);
+    if (!job.resume) return std::nullopt;
+    if (!std::filesystem::exists(path)) {
+        std::cerr << "trc render: --resume: no checkpoint in " << job.outDir << "; rendering from the start\n";
+        return std::nullopt;
+    }
+    Checkpoint saved = readCheckpoint(path);
+    checkSameJob(path, saved.header, header);
+    return saved;
+}
+
+/// Removes the temporary files an interrupted run left in dir (NAME.tmp-PID, see core/atomic_file.h).
+static void removeStaleTemporaries(const std::string &dir) {
+    for (const auto &e : std::filesystem::directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp-") != std::string::npos) std::filesystem::remove(e.path());
+}
+
+/// The temporal cache's state in a checkpoint (its records journal replayed), ready to continue.
+static TemporalState restoredState(const Checkpoint &saved, const std::string &outDir, size_t objects) {
+    const std::string path = recordsJournalPath(outDir);
+    if (!std::filesystem::exists(path)) throw InputError(path + ": missing: the records of " + checkpointPath(outDir));
+    const std::string entries = RecordsJournal::entries(path, saved.generation, saved.recordsLength);
+    BinaryReader in(entries, path);
+    TemporalState state;
+    readTemporalJournal(in, objects, state);
+    state.recordsNext = saved.recordsNext;
+    state.shadeNext = saved.nextFrame;
+    return state;
+}
+
 int renderCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(renderCommandSpec(), argv);
     if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
@@ -115,12 +152,33 @@ int renderCommand(const std::vector<std::string> &argv) {
     const std::string mode = effectiveMode(job.mode, effects);
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
 
+    const CheckpointHeader header{TRC_VERSION, scene.contentHash, job.resultSettings()};
+    const std::optional<Checkpoint> saved = resumePoint(job, header);
+    if (saved && saved->complete) {
+        if (!job.quiet) std::cout << "trc render: nothing to resume: every frame in " << job.outDir << " is rendered\n";
+        return 0;
+    }
     const RenderThreads threads(job.threads);
     Accel accel(scene);
-    const auto tPlan = std::chrono::steady_clock::now();
+    const auto start0 = std::chrono::steady_clock::now();
+    const auto tPlan = start0;
     const ShadingPlan plan = mode == "pt" ? ShadingPlan() : shadingPlanFor(mode, scene, job.cache);
     const double planSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tPlan).count();
+    const int count = job.lastFrame - job.firstFrame + 1;
+    const bool cached = mode != "pt";
+    const TemporalPlan temporal = cached ? planTemporal(job.temporal.mode, effects.lightingChanges(), count) : TemporalPlan{TemporalMode::Off, false, "pt"};
+    const bool temporalCache = cached && temporal.mode != TemporalMode::Off;
+    const std::string ckptPath = checkpointPath(job.outDir);
+    TemporalState state = saved && temporalCache ? restoredState(*saved, job.outDir, scene.objects.size()) : TemporalState();
     makeOutputDir(job.outDir); // only now: bad input leaves nothing behind
+    if (saved) removeStaleTemporaries(job.outDir);
+    Checkpoint checkpoint;
+    checkpoint.header = header;
+    checkpoint.generation = saved ? saved->generation : hashString(std::to_string(::getpid()) + ":" + std::to_string(start0.time_since_epoch().count()));
+    if (!saved) std::filesystem::remove(ckptPath); // a new render: an old checkpoint must not be taken for its own
+    std::optional<RecordsJournal> journal;
+    if (temporalCache && saved) journal.emplace(recordsJournalPath(job.outDir), checkpoint.generation, saved->recordsLength);
+    else if (temporalCache) journal.emplace(recordsJournalPath(job.outDir), checkpoint.generation);
 
     nlohmann::json stats = {{"trc_version", TRC_VERSION},
                             {"scene", scene.path},
@@ -129,11 +187,33 @@ int renderCommand(const std::vector<std::string> &argv) {
                             {"effects", effects.toJson()},
                             {"seconds_shading_plan", planSeconds},
                             {"frames", nlohmann::json::array()}};
-    const auto start = std::chrono::steady_clock::now();
-    const int count = job.lastFrame - job.firstFrame + 1;
-    const bool cached = mode != "pt";
-    const TemporalPlan temporal = cached ? planTemporal(job.temporal.mode, effects.lightingChanges(), count) : TemporalPlan{TemporalMode::Off, false, "pt"};
     if (cached) stats["temporal"] = {{"mode", temporalModeName(temporal.mode)}, {"never_expire", temporal.neverExpire}, {"why", temporal.why}};
+    const int resumeAt = saved ? std::max(job.firstFrame, saved->nextFrame) : job.firstFrame;
+    if (saved) {
+        stats = nlohmann::json::parse(saved->stats, nullptr, false);
+        if (!stats.is_object()) throw InputError(ckptPath + ": corrupt checkpoint: its stats are not JSON");
+        stats["resumed_at_frames"].push_back(resumeAt);
+        if (!job.quiet) std::cerr << "trc render: resuming " << job.outDir << " at frame " << resumeAt << "\n";
+    }
+    const double before = saved ? saved->elapsedSeconds : 0.0;
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    double checkpointSeconds = saved ? stats.value("seconds_checkpoints", 0.0) : 0.0;
+    // After every frame (and pass-1 frame): where the render stands, atomically, after the journal entry of the records that changed.
+    auto saveCheckpoint = [&](int nextFrame, TemporalState *ts, bool recordsChanged) {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (ts && recordsChanged) {
+            BinaryWriter w;
+            writeTemporalJournal(*ts, ts->recordsNext - 1, w);
+            checkpoint.recordsLength = journal->append(w.bytes());
+        }
+        checkpoint.nextFrame = nextFrame;
+        checkpoint.recordsNext = ts ? ts->recordsNext : nextFrame;
+        checkpoint.elapsedSeconds = elapsed();
+        checkpoint.stats = stats.dump();
+        writeCheckpoint(ckptPath, checkpoint);
+        checkpointSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     // Writes one frame's images and its stats.json entry (stats.json is rewritten after every frame).
     auto writeFrame = [&](int f, const FrameResult &result, double seconds, nlohmann::json extra, const Image *debug) {
         if (debug && !job.debugRecords.empty() && f == job.lastFrame) writePng(*debug, job.debugRecords, job.exposure);
@@ -145,23 +225,25 @@ int renderCommand(const std::vector<std::string> &argv) {
                                 {"invalid_samples", result.invalidSamples}};
         frame.update(extra);
         stats["frames"].push_back(frame);
-        stats["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        stats["peak_rss_mb"] = peakRssMb();
+        stats["total_seconds"] = elapsed();
+        stats["seconds_checkpoints"] = checkpointSeconds; // writing OUT/checkpoint.trc, part of total_seconds
+        stats["peak_rss_mb"] = std::max(stats.value("peak_rss_mb", 0.0), peakRssMb());
         writeTextAtomically((std::filesystem::path(job.outDir) / "stats.json").string(), stats.dump(2) + "\n");
     };
-    if (cached && temporal.mode != TemporalMode::Off) {
+    if (temporalCache) {
         TemporalJob tj{job.firstFrame, job.lastFrame, job.render, job.cache, job.temporal, temporal.mode, temporal.neverExpire, effects.lightsMove(), job.quiet};
-        renderTemporalSequence(accel, plan, tj, [&](int f, const FrameResult &result, const TemporalFrameStats &ts, const std::vector<RecordLife> &lives) {
+        auto sink = [&](int f, const FrameResult &result, const TemporalFrameStats &ts, const std::vector<RecordLife> &lives) {
             const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, job.temporal.maxLifespan);
             writeFrame(f, result, ts.cache.secondsRecords + ts.secondsEstimate + ts.cache.secondsShading, temporalFrameJson(ts), &debug);
-        });
+        };
+        renderTemporalSequence(accel, plan, tj, sink, &state,
+                               [&](TemporalState &ts, bool recordsChanged) { saveCheckpoint(std::max(job.firstFrame, ts.shadeNext), &ts, recordsChanged); });
     } else {
         const int tiles = tileCount(job.render.width, job.render.height);
-        for (int f = job.firstFrame; f <= job.lastFrame; ++f) {
-            const int index = f - job.firstFrame;
-            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        for (int f = resumeAt; f <= job.lastFrame; ++f) {
+            const int index = f - job.firstFrame, done = f - resumeAt;
             std::string label = "frame " + std::to_string(f) + " (" + std::to_string(index + 1) + "/" + std::to_string(count) + ")";
-            if (index > 0) label += ", sequence ETA " + std::to_string(int(elapsed / index * (count - index) + 0.5)) + "s";
+            if (done > 0) label += ", sequence ETA " + std::to_string(int((elapsed() - before) / done * (job.lastFrame + 1 - f) + 0.5)) + "s";
             ProgressReporter progress(uint64_t(tiles), label, job.quiet);
             CacheFrameStats cacheStats;
             FrameRecords records;
@@ -170,7 +252,15 @@ int renderCommand(const std::vector<std::string> &argv) {
             progress.done();
             const Image debug = job.debugRecords.empty() ? Image() : drawRecords(result.image, frameCamera(scene, f, job.render), records);
             writeFrame(f, result, progress.elapsedSeconds(), cached ? cacheFrameJson(cacheStats) : nlohmann::json::object(), &debug);
+            saveCheckpoint(f + 1, nullptr, false);
         }
+    }
+    checkpoint.complete = true;
+    checkpoint.recordsLength = 0;
+    saveCheckpoint(job.lastFrame + 1, nullptr, false);
+    if (journal) {
+        journal.reset();
+        std::filesystem::remove(recordsJournalPath(job.outDir)); // a complete render needs no records
     }
     if (!job.quiet)
         std::cout << "trc: rendered " << count << " frame(s) of " << scene.path << " in " << stats["total_seconds"].get<double>() << " s -> "

@@ -38,6 +38,7 @@ const CommandSpec &renderCommandSpec() {
             {"seed", "S", "0", "random seed; the same seed gives the same pixels"},
             {"noise", "static|per-frame", "static", "pixel samples: the same in every frame (noise does not flicker) or fresh per frame"},
             {"exposure", "STOPS", "0", "exposure of the PNG previews (EXR stays linear)"},
+            {"resume", "", "", "continue the interrupted render in OUT from its last completed frame (OUT/checkpoint.trc, written after every frame); the same settings are required, and the result is the same as an uninterrupted run's"},
             {"quiet", "", "", "no progress on stderr"},
         },
         1};
@@ -157,6 +158,7 @@ RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
         job.outDir = *v;
     }
     job.quiet = args.has("quiet");
+    job.resume = args.has("resume");
     // Gather rays see B - 1 further bounces, so diffuse mode with B bounces matches pt with B.
     d.gather.pathTracing = job.render.pt;
     d.gather.pathTracing.bounces = std::max(0, job.render.pt.bounces - 1);
@@ -204,6 +206,12 @@ nlohmann::json RenderJob::toJson(int effectiveThreads) const {
             {"temporal_tau", temporal.tau == TauKind::L2 ? "l2" : "irradiance"},
             {"out", outDir},
             {"quiet", quiet}};
+}
+
+nlohmann::json RenderJob::resultSettings() const {
+    nlohmann::json j = toJson(0);
+    for (const char *k : {"threads", "out", "quiet"}) j.erase(k);
+    return j;
 }
 
 } // namespace trc

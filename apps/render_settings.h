@@ -25,8 +25,11 @@ struct RenderJob {
     std::string outDir;
     float exposure = 0.0f;    ///< PNG preview exposure in stops
     bool quiet = false;
+    bool resume = false;      ///< continue OUT/checkpoint.trc
 
     nlohmann::json toJson(int effectiveThreads) const;
+    /// The settings that affect the result (all but threads, out, quiet, resume and debug-records): a checkpoint's key.
+    nlohmann::json resultSettings() const;
 };
 
 const CommandSpec &renderCommandSpec();

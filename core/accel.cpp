@@ -1,5 +1,7 @@
 #include "core/accel.h"
 
+#include "core/ray_timing.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -149,7 +151,7 @@ bool Accel::intersect(const Ray &ray, Hit &hit) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh = toEmbree(ray);
-    rtcIntersect1(top_, &ctx, &rh);
+    RayTiming::run(RayTiming::Query::Intersect, [&] { rtcIntersect1(top_, &ctx, &rh); });
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     fillHit(rh, ray, hit);
     return true;
@@ -159,7 +161,7 @@ bool Accel::intersectDistance(const Ray &ray, float &t) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh = toEmbree(ray);
-    rtcIntersect1(top_, &ctx, &rh);
+    RayTiming::run(RayTiming::Query::Intersect, [&] { rtcIntersect1(top_, &ctx, &rh); });
     t = rh.ray.tfar;
     return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
 }
@@ -168,7 +170,7 @@ bool Accel::occluded(const Ray &ray) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay r = toEmbree(ray).ray;
-    rtcOccluded1(top_, &ctx, &r);
+    RayTiming::run(RayTiming::Query::Occluded, [&] { rtcOccluded1(top_, &ctx, &r); });
     return r.tfar < 0.0f; // Embree sets tfar to -inf on a hit
 }
 

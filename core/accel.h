@@ -1,7 +1,8 @@
 // Embree 3 ray tracing of a Scene at one frame. A scene where nothing moves is
 // one world-space BVH; otherwise each object is its own Embree scene (built
 // once, in model space) instanced with its transform at the current frame, so
-// rigid animation only re-commits the top level.
+// rigid animation only re-commits the top level. Every Embree query goes through
+// RayTiming (core/ray_timing.h), which counts and times them when a benchmark turns it on.
 #pragma once
 
 #include "core/ray.h"

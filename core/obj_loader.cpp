@@ -2,6 +2,7 @@
 
 #include "brdf/diffuse.h"
 #include "brdf/phong.h"
+#include "core/content_hash.h"
 #include "core/error.h"
 
 #include <tiny_obj_loader.h>
@@ -29,6 +30,23 @@ static size_t lineOfFace(const std::string &path, size_t faceIndex) {
 [[noreturn]] static void failAtFace(const std::string &path, size_t face, const std::string &what) {
     const size_t line = lineOfFace(path, face);
     throw InputError(path + ": " + (line ? "line " + std::to_string(line) + ": " : std::string()) + what);
+}
+
+/// The hash of the OBJ file and of every MTL file its `mtllib` lines name (searched in mtlDir, as tinyobjloader does).
+static uint64_t objFilesHash(const std::string &path, const std::string &mtlDir) {
+    uint64_t h = kHashSeed;
+    hashFile(path, h);
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+        const size_t p = line.find_first_not_of(" \t");
+        if (p == std::string::npos || line.compare(p, 7, "mtllib ") != 0) continue;
+        std::string name = line.substr(p + 7);
+        while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
+        h = hashString(name, h);
+        hashFile(mtlDir + name, h);
+    }
+    return h;
 }
 
 static Color3f toColor(const tinyobj::real_t c[3]) { return Color3f(c[0], c[1], c[2]); }
@@ -71,6 +89,7 @@ ObjMesh loadObj(const std::string &path) {
     const long nv = long(attrib.vertices.size() / 3), nn = long(attrib.normals.size() / 3);
 
     ObjMesh out;
+    out.contentHash = objFilesHash(path, config.mtl_search_path);
     for (const tinyobj::material_t &m : reader.GetMaterials()) out.mtlMaterials.push_back(fromMtl(m));
 
     std::map<std::pair<int, int>, int> vertexOf; // (position index, normal index) -> mesh vertex

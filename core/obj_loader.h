@@ -14,6 +14,7 @@ struct ObjMesh {
     TriangleMesh mesh;                 ///< triangleMaterial indexes mtlMaterials, -1 where a face has none
     std::vector<Material> mtlMaterials;
     size_t skippedDegenerate = 0;
+    uint64_t contentHash = 0;          ///< of the OBJ file and the MTL files it names (core/content_hash.h)
 };
 
 /// Loads `path`; throws InputError "PATH: line N: ..." (or "PATH: ...") on a

@@ -3,6 +3,7 @@
 #include "brdf/diffuse.h"
 #include "brdf/ggx.h"
 #include "brdf/phong.h"
+#include "core/content_hash.h"
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/obj_loader.h"
@@ -181,6 +182,7 @@ void readMesh(const JsonReader &o, const JsonReader &meshKey, Object &obj, Conte
         meshKey.fail(e.what());
     }
     obj.mesh = std::move(loaded.mesh);
+    ctx.scene.contentHash = hashBytes(&loaded.contentHash, sizeof loaded.contentHash, ctx.scene.contentHash);
     if (hasMaterial) {
         std::fill(obj.mesh.triangleMaterial.begin(), obj.mesh.triangleMaterial.end(), obj.material);
     } else {
@@ -258,6 +260,7 @@ Scene parseScene(const std::string &jsonText, const std::string &path) {
     Scene scene;
     scene.path = path;
     scene.name = stemOf(path);
+    scene.contentHash = hashString(jsonText);
     if (auto f = root.find("frames")) {
         scene.frames = f->integer();
         if (scene.frames < 1) f->fail("frames must be >= 1 (got " + std::to_string(scene.frames) + ")");

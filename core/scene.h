@@ -68,6 +68,8 @@ struct Scene {
     nlohmann::json renderDefaults = nlohmann::json::object(); ///< the optional "render" block
     size_t skippedDegenerateTriangles = 0;
     std::vector<std::string> warnings; ///< one line each, for stderr
+    /// Hash of the scene file's text and of every OBJ and MTL file it reads (core/content_hash.h): checkpoints refuse another.
+    uint64_t contentHash = 0;
 
     size_t triangleCount() const;
 };

@@ -1,6 +1,7 @@
 #include "radiance/cache_mode.h"
 
 #include "core/camera.h"
+#include "core/ray_timing.h"
 #include "core/sampling.h"
 #include "radiance/radiance_cache.h"
 
@@ -214,6 +215,7 @@ PCG32 recordRng(const RenderSettings &rs, int frame, uint64_t pixel) {
 void placeRecords(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
                   const ShadingPlan &plan, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
     const auto t0 = std::chrono::steady_clock::now();
+    const RayTimes embree0 = RayTiming::totals();
     if (rs.pt.bounces >= 1) {
         int spacing = 1;
         while (spacing * 2 <= cs.overtureSpacing) spacing *= 2;
@@ -221,6 +223,7 @@ void placeRecords(const Accel &accel, const Emitters &emitters, const Camera &ca
             placementPass(accel, emitters, camera, rs, cs, plan, frame, spacing, first, caches, stats, placed);
     }
     stats.secondsRecords += secondsSince(t0);
+    stats.embreeSecondsRecords += (RayTiming::totals() - embree0).seconds;
 }
 
 FrameResult shadeFrame(const Accel &accel, const Emitters &emitters, const Camera &camera, int frame, const RenderSettings &rs, const CacheModeSettings &cs,
@@ -231,6 +234,7 @@ FrameResult shadeFrame(const Accel &accel, const Emitters &emitters, const Camer
     const bool indirect = rs.pt.bounces >= 1;
     const IndirectShader shadeIndirect{accel, emitters, cs, plan, caches};
     const auto t1 = std::chrono::steady_clock::now();
+    const RayTimes embree1 = RayTiming::totals();
     FrameResult result = renderImage(camera, frame, rs, progress, [&](const Ray &ray, PCG32 &rng, RayCounters &rays, LookupCounters &lookups) {
         ++rays.camera;
         Hit hit;
@@ -241,6 +245,7 @@ FrameResult shadeFrame(const Accel &accel, const Emitters &emitters, const Camer
         return Color3f(L + shadeIndirect(sp, rng, rays, lookups));
     });
     stats.secondsShading = secondsSince(t1);
+    stats.embreeSecondsShading = (RayTiming::totals() - embree1).seconds;
     stats.pixels = uint64_t(rs.width) * uint64_t(rs.height);
     result.rays += stats.recordRays;
     stats.lookups = result.lookups;

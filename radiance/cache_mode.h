@@ -36,7 +36,8 @@ struct CacheFrameStats {
     LookupCounters lookups;               ///< of the shading pass (fallbacks: samples path traced instead)
     RadianceRecordTimes radianceTimes;    ///< thread-seconds in SH projection and gradients of radiance records
     uint64_t pixels = 0;
-    double secondsRecords = 0.0, secondsShading = 0.0;
+    double secondsRecords = 0.0, secondsShading = 0.0;             ///< wall-clock time of the placement passes and of the shading pass
+    double embreeSecondsRecords = 0.0, embreeSecondsShading = 0.0; ///< thread-seconds inside Embree in those (0 unless RayTiming is on)
     RayCounters recordRays;               ///< rays traced for records (part of the frame's rays)
 };
 

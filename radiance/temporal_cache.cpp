@@ -1,6 +1,8 @@
 #include "radiance/temporal_cache.h"
 
+#include "core/binary_io.h"
 #include "core/progress.h"
+#include "core/ray_timing.h"
 #include "core/sampling.h"
 #include "radiance/reprojection.h"
 #include "radiance/temporal_record.h"
@@ -261,8 +263,10 @@ private:
     }
 };
 
-/// Both kinds' stores and the frames' statistics of a sequence.
-struct Sequence {
+} // namespace
+
+/// Both kinds' stores of a sequence.
+struct TemporalSequence {
     Store<IrradianceRecord> irradiance;
     Store<RadianceRecord> radiance;
     std::vector<size_t> irradianceIds, radianceIds; ///< frame cache id -> store index, of the frame being built
@@ -287,8 +291,10 @@ struct Sequence {
     }
 };
 
+namespace {
+
 /// Pass 1 at frame t (and, in the one-pass modes, the frame's caches for shading).
-void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const TemporalJob &job, int t, Sequence &seq, FrameCaches &caches,
+void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const TemporalJob &job, int t, TemporalSequence &seq, FrameCaches &caches,
                  TemporalFrameStats &stats) {
     accel.setFrame(float(t));
     const Emitters emitters(accel);
@@ -302,6 +308,7 @@ void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const 
     seq.irradiance.adopt(c, caches, placed, false, seq.irradianceIds, stats);
     seq.radiance.adopt(c, caches, placed, true, seq.radianceIds, stats);
     const auto t0 = std::chrono::steady_clock::now();
+    const RayTimes embree0 = RayTiming::totals();
     std::optional<Emitters> nextEmitters;
     std::optional<Camera> nextCamera;
     std::optional<FrameContext> next;
@@ -315,6 +322,7 @@ void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const 
     seq.irradiance.estimate(c, next ? &*next : nullptr, stats);
     seq.radiance.estimate(c, next ? &*next : nullptr, stats);
     stats.secondsEstimate = secondsSince(t0);
+    stats.embreeSecondsEstimate = (RayTiming::totals() - embree0).seconds;
     seq.irradiance.census(t, stats);
     seq.radiance.census(t, stats);
 }
@@ -331,33 +339,211 @@ FrameResult shade(Accel &accel, const ShadingPlan &plan, const TemporalJob &job,
     return result;
 }
 
+
+// ---- Checkpoints: every field of every record, in a fixed order (a new field means a new format version).
+
+void putSupport(BinaryWriter &w, const RecordSupport &r) {
+    w.putFixed(r.p);
+    w.putFixed(r.n);
+    for (float v : {r.harmonicMeanDistance, r.minHitDistance, r.unclampedRadius, r.radius, r.rMin, r.rMax}) w.put(v);
+}
+void getSupport(BinaryReader &in, RecordSupport &r) {
+    in.getFixed(r.p);
+    in.getFixed(r.n);
+    for (float *v : {&r.harmonicMeanDistance, &r.minHitDistance, &r.unclampedRadius, &r.radius, &r.rMin, &r.rMax}) *v = in.get<float>();
+}
+
+void putRecord(BinaryWriter &w, const IrradianceRecord &r) {
+    putSupport(w, r);
+    w.putFixed(r.E);
+    w.putFixed(r.rotationalGradient);
+    w.putFixed(r.translationalGradient);
+}
+void getRecord(BinaryReader &in, IrradianceRecord &r) {
+    getSupport(in, r);
+    in.getFixed(r.E);
+    in.getFixed(r.rotationalGradient);
+    in.getFixed(r.translationalGradient);
+}
+
+void putRecord(BinaryWriter &w, const RadianceRecord &r) {
+    putSupport(w, r);
+    w.putFixed(r.frame.s);
+    w.putFixed(r.frame.t);
+    w.putFixed(r.frame.n);
+    w.put(int32_t(r.order));
+    for (const std::vector<float> *v : {&r.lambda, &r.gradS, &r.gradT}) w.putVector(*v);
+}
+void getRecord(BinaryReader &in, RadianceRecord &r) {
+    getSupport(in, r);
+    in.getFixed(r.frame.s);
+    in.getFixed(r.frame.t);
+    in.getFixed(r.frame.n);
+    r.order = in.get<int32_t>();
+    if (r.order < 1 || r.order > 30) in.fail("SH order " + std::to_string(r.order) + " out of range");
+    for (std::vector<float> *v : {&r.lambda, &r.gradS, &r.gradT}) {
+        *v = in.getVector<float>();
+        if (v->size() != size_t(3 * r.order * r.order)) in.fail("a radiance record of order " + std::to_string(r.order) + " with " + std::to_string(v->size()) + " values");
+    }
+}
+
+template <class R> void putPersistent(BinaryWriter &w, const Persistent<R> &p) {
+    putRecord(w, p.born);
+    w.putFixed(p.at.p);
+    w.putFixed(p.at.n);
+    w.putFixed(p.at.ng);
+    w.put(p.at.footprint);
+    w.put(p.at.object);
+    w.put(p.pixel);
+    w.put(uint8_t(p.moves));
+    w.putFixed(p.bornPose.translate);
+    w.put(p.bornPose.rotation);
+    w.put(p.bornPose.scale);
+    w.put(int32_t(p.t0));
+    w.put(int32_t(p.n));
+    w.put(int32_t(p.successor));
+    w.put(uint8_t(p.estimate.has_value()));
+    if (p.estimate) putRecord(w, *p.estimate);
+}
+
+template <class R> void getPersistent(BinaryReader &in, Persistent<R> &p, size_t objects) {
+    getRecord(in, p.born);
+    in.getFixed(p.at.p);
+    in.getFixed(p.at.n);
+    in.getFixed(p.at.ng);
+    p.at.footprint = in.get<float>();
+    p.at.object = in.get<uint32_t>();
+    if (p.at.object >= objects) in.fail("a record on object " + std::to_string(p.at.object) + " of a scene with " + std::to_string(objects));
+    p.pixel = in.get<uint64_t>();
+    p.moves = in.get<uint8_t>() != 0;
+    in.getFixed(p.bornPose.translate);
+    in.get(p.bornPose.rotation);
+    p.bornPose.scale = in.get<float>();
+    p.t0 = in.get<int32_t>();
+    p.n = in.get<int32_t>();
+    p.successor = in.get<int32_t>();
+    if (p.n < 1) in.fail("a record with lifespan " + std::to_string(p.n));
+    if (in.get<uint8_t>()) {
+        p.estimate.emplace();
+        getRecord(in, *p.estimate);
+    }
+}
+
+/// A journal entry of one store after pass 1 of frame t: the records made since the last entry (from index
+/// `since`), then what frame t changed in the older ones: the radii of those alive at t (neighbour clamping)
+/// and the successors of those whose life ended at t.
+template <class R> void putStoreEntry(BinaryWriter &w, const Store<R> &store, size_t since, int t) {
+    w.put(uint64_t(store.records.size() - since));
+    for (size_t i = since; i < store.records.size(); ++i) putPersistent(w, store.records[i]);
+    std::vector<uint32_t> touched;
+    for (size_t i = 0; i < since; ++i) {
+        const Persistent<R> &p = store.records[i];
+        if (p.aliveAt(t) || (p.n != kNever && p.t0 + p.n == t)) touched.push_back(uint32_t(i));
+    }
+    w.put(uint64_t(touched.size()));
+    for (uint32_t i : touched) {
+        const Persistent<R> &p = store.records[i];
+        w.put(i);
+        w.put(p.born.radius);
+        w.put(p.born.unclampedRadius);
+        w.put(int32_t(p.successor));
+    }
+}
+
+template <class R> void getStoreEntry(BinaryReader &in, Store<R> &store, size_t objects) {
+    const size_t since = store.records.size();
+    store.records.resize(since + in.count(1));
+    for (size_t i = since; i < store.records.size(); ++i) getPersistent(in, store.records[i], objects);
+    const size_t touched = in.count(16);
+    for (size_t k = 0; k < touched; ++k) {
+        const uint32_t i = in.get<uint32_t>();
+        if (i >= since) in.fail("an update of record " + std::to_string(i) + " of " + std::to_string(since));
+        Persistent<R> &p = store.records[i];
+        p.born.radius = in.get<float>();
+        p.born.unclampedRadius = in.get<float>();
+        p.successor = in.get<int32_t>();
+    }
+    for (size_t i = 0; i < store.records.size(); ++i)
+        if (store.records[i].successor < -1 || store.records[i].successor >= int64_t(store.records.size()))
+            in.fail("record " + std::to_string(i) + " has successor " + std::to_string(store.records[i].successor));
+}
+
+void putFrameStats(BinaryWriter &w, const TemporalFrameStats &s) {
+    for (uint64_t v : {s.created, s.replaced, s.alive, s.expired, s.neverExpire}) w.put(v);
+    w.putVector(s.lifespanHistogram);
+    w.put(s.secondsEstimate);
+    w.putRaw(s.cache);
+}
+
+TemporalFrameStats getFrameStats(BinaryReader &in) {
+    TemporalFrameStats s;
+    for (uint64_t *v : {&s.created, &s.replaced, &s.alive, &s.expired, &s.neverExpire}) *v = in.get<uint64_t>();
+    s.lifespanHistogram = in.getVector<uint64_t>();
+    s.secondsEstimate = in.get<double>();
+    in.getRaw(s.cache);
+    return s;
+}
+
 } // namespace
 
-void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, const TemporalFrameSink &sink) {
-    Sequence seq;
+void writeTemporalJournal(TemporalState &state, int t, BinaryWriter &out) {
+    TemporalSequence &seq = *state.sequence;
+    out.put(int32_t(t));
+    putStoreEntry(out, seq.irradiance, state.journaled.irradiance, t);
+    putStoreEntry(out, seq.radiance, state.journaled.radiance, t);
+    out.put(uint64_t(state.passOne.size() - state.journaled.passOne));
+    for (size_t i = state.journaled.passOne; i < state.passOne.size(); ++i) putFrameStats(out, state.passOne[i]);
+    state.journaled = {seq.irradiance.records.size(), seq.radiance.records.size(), state.passOne.size()};
+}
+
+void readTemporalJournal(BinaryReader &in, size_t objects, TemporalState &state) {
+    state.sequence = std::make_shared<TemporalSequence>();
+    while (!in.atEnd()) {
+        in.get<int32_t>(); // the frame, for readers of the file
+        getStoreEntry(in, state.sequence->irradiance, objects);
+        getStoreEntry(in, state.sequence->radiance, objects);
+        for (size_t n = in.count(1); n > 0; --n) state.passOne.push_back(getFrameStats(in));
+    }
+    state.journaled = {state.sequence->irradiance.records.size(), state.sequence->radiance.records.size(), state.passOne.size()};
+}
+
+void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, const TemporalFrameSink &sink, TemporalState *resume,
+                            const TemporalCheckpoint &checkpoint) {
+    TemporalState fresh;
+    TemporalState &state = resume ? *resume : fresh;
+    if (!state.sequence) state.sequence = std::make_shared<TemporalSequence>();
+    TemporalSequence &seq = *state.sequence;
+    const auto save = [&](bool recordsChanged) {
+        if (checkpoint) checkpoint(state, recordsChanged);
+    };
     // Re-shading a moving light's effect needs the scene at t and t + 1 at once.
     std::optional<Accel> next;
     if (job.lightsMove && !job.neverExpire) next.emplace(accel.scene());
     const bool twoPass = job.mode == TemporalMode::Interpolated;
-    std::vector<TemporalFrameStats> passOne;
-    ProgressReporter records(uint64_t(job.lastFrame - job.firstFrame + 1), "records (pass 1 of 2)", job.quiet || !twoPass);
-    for (int t = job.firstFrame; t <= job.lastFrame; ++t) {
+    const int firstRecords = std::max(job.firstFrame, state.recordsNext);
+    ProgressReporter records(uint64_t(std::max(0, job.lastFrame - firstRecords + 1)), "records (pass 1 of 2)", job.quiet || !twoPass);
+    for (int t = firstRecords; t <= job.lastFrame; ++t) {
         TemporalFrameStats stats;
         stats.lifespanHistogram.assign(size_t(job.temporal.maxLifespan), 0);
+        accel.setFrame(float(t)); // the caches' octree spans frame t's scene (not the previous frame's)
         FrameCaches caches(accel.bounds(), job.cache);
         recordsPass(accel, next ? &*next : nullptr, plan, job, t, seq, caches, stats);
+        state.recordsNext = t + 1;
         if (twoPass) {
-            passOne.push_back(stats);
+            state.passOne.push_back(stats);
             records.update(1);
+            save(true);
             continue;
         }
         const FrameResult result = shade(accel, plan, job, t, caches, stats);
         sink(t, result, stats, seq.lives(accel.scene(), t));
+        state.shadeNext = t + 1;
+        save(true);
     }
     records.done();
     if (!twoPass) return;
-    for (int t = job.firstFrame; t <= job.lastFrame; ++t) {
-        TemporalFrameStats stats = passOne[size_t(t - job.firstFrame)];
+    for (int t = std::max(job.firstFrame, state.shadeNext); t <= job.lastFrame; ++t) {
+        TemporalFrameStats stats = state.passOne[size_t(t - job.firstFrame)];
         accel.setFrame(float(t));
         FrameCaches caches(accel.bounds(), job.cache);
         const Emitters emitters(accel);
@@ -365,6 +551,8 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
         seq.fill(FrameContext{accel, emitters, camera, plan, job, t}, caches, job.mode);
         const FrameResult result = shade(accel, plan, job, t, caches, stats);
         sink(t, result, stats, seq.lives(accel.scene(), t));
+        state.shadeNext = t + 1;
+        save(false);
     }
 }
 

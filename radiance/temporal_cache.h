@@ -16,6 +16,7 @@
 #include "radiance/temporal.h"
 
 #include <functional>
+#include <memory>
 
 namespace trc {
 
@@ -29,6 +30,7 @@ struct TemporalFrameStats {
     std::vector<uint64_t> lifespanHistogram;
     uint64_t neverExpire = 0;
     double secondsEstimate = 0.0; ///< reprojection estimates of the new records (pass 1)
+    double embreeSecondsEstimate = 0.0; ///< thread-seconds inside Embree during them (0 unless RayTiming is on)
     CacheFrameStats cache;        ///< placement and shading of the frame
 };
 
@@ -55,8 +57,39 @@ struct TemporalJob {
 
 using TemporalFrameSink = std::function<void(int frame, const FrameResult &, const TemporalFrameStats &, const std::vector<RecordLife> &)>;
 
+class BinaryReader;
+class BinaryWriter;
+struct TemporalSequence; ///< the records of both kinds over a sequence (temporal_cache.cpp)
+
+/// Where a sequence stands: everything it needs to continue after an interruption (--resume).
+struct TemporalState {
+    int recordsNext = -1; ///< the first frame pass 1 (records and their lifespans) has not done; -1: none done
+    int shadeNext = -1;   ///< the first frame not yet shaded and given to the sink; -1: none done
+    std::shared_ptr<TemporalSequence> sequence;  ///< every record of the sequence so far, with its life and chain
+    std::vector<TemporalFrameStats> passOne;      ///< interpolated: pass 1's statistics of the frames it has done
+    /// What the journal holds already: records of each kind and pass-1 statistics.
+    struct Journaled {
+        size_t irradiance = 0, radiance = 0, passOne = 0;
+    } journaled;
+};
+
+/// Appends to `out` one journal entry: what pass 1 of frame t changed in the state since the last entry (the
+/// records it made, the radii and successors it changed in older ones, its statistics). A checkpoint keeps
+/// the entries in an append-only file, so each frame writes only what it changed.
+void writeTemporalJournal(TemporalState &state, int t, BinaryWriter &out);
+/// Replays journal entries (all of `in`) into a fresh state; refuses (BinaryReader::fail) records that do not
+/// fit a scene of `objects` objects. recordsNext and shadeNext are the checkpoint's to set.
+void readTemporalJournal(BinaryReader &in, size_t objects, TemporalState &state);
+
+/// Called after every frame of pass 1 and after every frame given to the sink; recordsChanged is false where
+/// only shadeNext moved (pass 2 of interpolated): there is no journal entry to write.
+using TemporalCheckpoint = std::function<void(TemporalState &, bool recordsChanged)>;
+
 /// Renders frames firstFrame..lastFrame of accel's scene with records reused across frames; sink gets every
-/// frame in order as it is shaded (interpolated: in the second pass).
-void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, const TemporalFrameSink &sink);
+/// frame in order as it is shaded (interpolated: in the second pass). With `state` (from readTemporalJournal)
+/// it continues where that state stands and gives the sink only the frames not yet shaded; the output is
+/// the same, bit for bit, as that of an uninterrupted run.
+void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const TemporalJob &job, const TemporalFrameSink &sink,
+                            TemporalState *state = nullptr, const TemporalCheckpoint &checkpoint = {});
 
 } // namespace trc

@@ -6,7 +6,8 @@ add_executable(trc_tests
   test_animation.cpp test_camera.cpp test_accel.cpp test_brdf.cpp test_brdf_sampling.cpp test_image.cpp test_path_tracer.cpp test_scene.cpp
   test_bad_input.cpp test_render.cpp test_cli.cpp test_effects.cpp
   test_sh_basis.cpp test_sh_rotation.cpp test_sh_projection.cpp test_sh_brdf.cpp test_irradiance_cache.cpp test_radiance_cache.cpp test_hard_scenes.cpp
-  test_compare.cpp test_temporal.cpp test_flicker.cpp)
+  test_ray_timing.cpp
+  test_compare.cpp test_temporal.cpp test_flicker.cpp test_resume.cpp)
 target_link_libraries(trc_tests PRIVATE trc_app Catch2::Catch2WithMain)
 target_compile_definitions(trc_tests PRIVATE
   TRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

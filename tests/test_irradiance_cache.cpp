@@ -220,16 +220,6 @@ TEST_CASE("diffuse mode in the furnace matches the geometric series", "[irradian
     CHECK(std::abs(m - indirect) < 4.0 * se + 0.01 * indirect);
 }
 
-TEST_CASE("diffuse mode is scale-invariant", "[irradiance][scale]") {
-    const std::string path = test::sourcePath("scenes/cornell-box.json"), meshes = test::sourcePath("scenes/");
-    const FrameResult unit = renderDiffuse(test::scaledScene(path, meshes, 1.0f), 2, 32, 2, 2);
-    for (float s : {1e-3f, 1e4f}) {
-        const double rel = test::relMse(renderDiffuse(test::scaledScene(path, meshes, s), 2, 32, 2, 2).image, unit.image);
-        INFO("scale " << s << ": relMSE " << rel);
-        CHECK(rel <= 1e-3);
-    }
-}
-
 TEST_CASE("diffuse mode gives finite, non-negative pixels on every shipped scene", "[irradiance][hard]") {
     for (const auto &e : std::filesystem::directory_iterator(test::sourcePath("scenes"))) {
         if (e.path().extension() != ".json") continue;

@@ -5,6 +5,8 @@
 #include "render_util.h"
 #include "test_util.h"
 #include "radiance/temporal.h"
+#include "radiance/irradiance_cache.h"
+#include "radiance/radiance_cache.h"
 
 #include <catch2/catch.hpp>
 
@@ -230,4 +232,74 @@ TEST_CASE("auto mode: a camera-only animation gets records that never expire, ne
         if (f > 0) later += seq[f].stats.created;
     }
     CHECK(later <= seq[0].stats.created);
+}
+
+TEST_CASE("extrapolation stress: temporal and spatial gradients never push a value negative, and a query on a record is finite", "[temporal][numerics]") {
+    PCG32 rng(7, 3);
+    const Eigen::AlignedBox3f bounds(Point3f::Constant(-2.0f), Point3f::Constant(2.0f));
+    CacheSettings settings;
+    for (WeightKind weight : {WeightKind::KappaMax, WeightKind::Ward}) {
+        settings.weight = weight;
+        // Irradiance: a record whose estimate falls to a tenth, extrapolated far past its life (s up to 40),
+        // with gradients large enough to turn the value negative a tenth of a radius away.
+        IrradianceCache irradiance(bounds, settings);
+        IrradianceRecord r;
+        r.n = Normal3f::UnitZ();
+        r.radius = r.unclampedRadius = r.rMax = 0.5f;
+        r.E = Color3f(1.0f, 0.5f, 0.25f);
+        r.translationalGradient = Matrix3f::Constant(-40.0f);
+        r.rotationalGradient = Matrix3f::Constant(25.0f);
+        IrradianceRecord estimate = r;
+        estimate.E *= 0.1f;
+        for (float s : {0.0f, 1.0f, 5.0f, 40.0f}) {
+            const IrradianceRecord x = blend(r, estimate, s);
+            CHECK((x.E >= 0.0f).all());
+            irradiance.insert(x, false);
+        }
+        const Interpolation on = irradiance.interpolate(r.p, r.n); // exactly on the records: d = 0
+        CHECK(isFinite(on.E));
+        CHECK(on.weightSum > 0.0f);
+        CHECK(std::isfinite(on.weightSum));
+        for (int i = 0; i < 2000; ++i) {
+            const Point3f p(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, 0.0f);
+            const Interpolation e = irradiance.interpolate(p, Normal3f(0.2f * (rng.nextFloat() - 0.5f), 0.0f, 1.0f).normalized());
+            REQUIRE((isFinite(e.E) && (e.E >= 0.0f).all()));
+        }
+    }
+    // Radiance: order-4 records whose own coefficients imply positive irradiance, with large per-coefficient
+    // gradients and a temporal blend far past the estimate; in the record's frame the interpolated
+    // coefficients never imply negative irradiance (the gradient term is dropped where it would).
+    const int order = 4, n = order * order * 3;
+    RadianceCache radiance(bounds, settings);
+    for (float s : {0.0f, 3.0f, 20.0f}) {
+        RadianceRecord a;
+        a.frame = Frame(Normal3f::UnitZ());
+        a.n = a.frame.n;
+        a.order = order;
+        a.radius = a.unclampedRadius = a.rMax = 0.5f;
+        a.lambda.assign(size_t(n), 0.0f);
+        a.gradS.resize(size_t(n));
+        a.gradT.resize(size_t(n));
+        for (int c = 0; c < 3; ++c) a.lambda[size_t(c)] = 1.0f; // l = 0: a constant positive radiance
+        for (int i = 0; i < n; ++i) {
+            a.gradS[size_t(i)] = 30.0f * (rng.nextFloat() - 0.5f);
+            a.gradT[size_t(i)] = 30.0f * (rng.nextFloat() - 0.5f);
+        }
+        RadianceRecord est = a;
+        for (float &v : est.lambda) v *= 0.5f; // dims, so the blend stays positive at l = 0
+        const RadianceRecord x = blend(a, est, std::min(s, 1.5f));
+        CHECK((impliedIrradiance(x.lambda.data(), order) > 0.0f).all());
+        radiance.insert(x, false);
+    }
+    std::vector<float> local(static_cast<size_t>(n)), scratch(static_cast<size_t>(n));
+    LookupCounters counters;
+    for (int i = 0; i < 2000; ++i) {
+        const Point3f p = i == 0 ? Point3f::Zero() : Point3f(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, 0.0f);
+        const RadianceInterpolation ri = radiance.interpolate(p, Frame(Normal3f::UnitZ()), order, local.data(), scratch.data(), counters);
+        REQUIRE(std::isfinite(ri.weightSum));
+        bool finite = true;
+        for (float v : local) finite = finite && std::isfinite(v);
+        REQUIRE(finite);
+        if (ri.records > 0) REQUIRE((impliedIrradiance(local.data(), order) >= -1e-5f).all());
+    }
 }

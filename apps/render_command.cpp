@@ -234,7 +234,7 @@ int renderCommand(const std::vector<std::string> &argv) {
         TemporalJob tj{job.firstFrame, job.lastFrame, job.render, job.cache, job.temporal, temporal.mode, temporal.neverExpire, effects.lightsMove(), job.quiet};
         auto sink = [&](int f, const FrameResult &result, const TemporalFrameStats &ts, const std::vector<RecordLife> &lives) {
             const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, job.temporal.maxLifespan);
-            writeFrame(f, result, ts.cache.secondsRecords + ts.secondsEstimate + ts.cache.secondsShading, temporalFrameJson(ts), &debug);
+            writeFrame(f, result, ts.secondsFrame, temporalFrameJson(ts), &debug);
         };
         renderTemporalSequence(accel, plan, tj, sink, &state,
                                [&](TemporalState &ts, bool recordsChanged) { saveCheckpoint(std::max(job.firstFrame, ts.shadeNext), &ts, recordsChanged); });

@@ -107,7 +107,7 @@ public:
             const Persistent<R> &p = records[i];
             if (p.n == kNever || p.t0 + p.n != c.frame) continue;
             ++stats.expired;
-            if (stillSeen(c, positionAt(scene, p, c.frame))) due.push_back(i);
+            if (stillSeen(c, positionAt(scene, p, c.frame), stats.cache.recordRays)) due.push_back(i);
         }
         std::vector<Persistent<R>> fresh(due.size());
         std::vector<RayCounters> rays(due.size());
@@ -213,10 +213,11 @@ public:
     }
 
 private:
-    /// Frame t's camera sees p: inside the image and not hidden (one ray).
-    static bool stillSeen(const FrameContext &c, const Point3f &p) {
+    /// Frame t's camera sees p: inside the image and not hidden (one ray, counted as a camera ray).
+    static bool stillSeen(const FrameContext &c, const Point3f &p, RayCounters &rays) {
         float px, py;
         if (!c.camera.project(p, px, py) || px < 0.0f || py < 0.0f || px >= float(c.job.render.width) || py >= float(c.job.render.height)) return false;
+        ++rays.camera;
         const Vector3f v = p - c.camera.eye;
         const float d = v.norm();
         Hit hit;
@@ -471,7 +472,7 @@ template <class R> void getStoreEntry(BinaryReader &in, Store<R> &store, size_t 
 void putFrameStats(BinaryWriter &w, const TemporalFrameStats &s) {
     for (uint64_t v : {s.created, s.replaced, s.alive, s.expired, s.neverExpire}) w.put(v);
     w.putVector(s.lifespanHistogram);
-    w.put(s.secondsEstimate);
+    for (double v : {s.secondsEstimate, s.embreeSecondsEstimate, s.secondsFrame}) w.put(v);
     w.putRaw(s.cache);
 }
 
@@ -479,7 +480,7 @@ TemporalFrameStats getFrameStats(BinaryReader &in) {
     TemporalFrameStats s;
     for (uint64_t *v : {&s.created, &s.replaced, &s.alive, &s.expired, &s.neverExpire}) *v = in.get<uint64_t>();
     s.lifespanHistogram = in.getVector<uint64_t>();
-    s.secondsEstimate = in.get<double>();
+    for (double *v : {&s.secondsEstimate, &s.embreeSecondsEstimate, &s.secondsFrame}) *v = in.get<double>();
     in.getRaw(s.cache);
     return s;
 }
@@ -526,8 +527,10 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
         TemporalFrameStats stats;
         stats.lifespanHistogram.assign(size_t(job.temporal.maxLifespan), 0);
         accel.setFrame(float(t)); // the caches' octree spans frame t's scene (not the previous frame's)
+        const auto t0 = std::chrono::steady_clock::now();
         FrameCaches caches(accel.bounds(), job.cache);
         recordsPass(accel, next ? &*next : nullptr, plan, job, t, seq, caches, stats);
+        stats.secondsFrame = secondsSince(t0);
         state.recordsNext = t + 1;
         if (twoPass) {
             state.passOne.push_back(stats);
@@ -535,7 +538,9 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
             save(true);
             continue;
         }
+        const auto t1 = std::chrono::steady_clock::now();
         const FrameResult result = shade(accel, plan, job, t, caches, stats);
+        stats.secondsFrame += secondsSince(t1);
         sink(t, result, stats, seq.lives(accel.scene(), t));
         state.shadeNext = t + 1;
         save(true);
@@ -544,12 +549,14 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
     if (!twoPass) return;
     for (int t = std::max(job.firstFrame, state.shadeNext); t <= job.lastFrame; ++t) {
         TemporalFrameStats stats = state.passOne[size_t(t - job.firstFrame)];
+        const auto t1 = std::chrono::steady_clock::now();
         accel.setFrame(float(t));
         FrameCaches caches(accel.bounds(), job.cache);
         const Emitters emitters(accel);
         const Camera camera = frameCamera(accel.scene(), t, job.render);
         seq.fill(FrameContext{accel, emitters, camera, plan, job, t}, caches, job.mode);
         const FrameResult result = shade(accel, plan, job, t, caches, stats);
+        stats.secondsFrame += secondsSince(t1);
         sink(t, result, stats, seq.lives(accel.scene(), t));
         state.shadeNext = t + 1;
         save(false);

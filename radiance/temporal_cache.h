@@ -30,6 +30,7 @@ struct TemporalFrameStats {
     std::vector<uint64_t> lifespanHistogram;
     uint64_t neverExpire = 0;
     double secondsEstimate = 0.0; ///< reprojection estimates of the new records (pass 1)
+    double secondsFrame = 0.0;    ///< wall time of all the frame's work in both passes (expiry, replacements, placement, estimates, shading)
     double embreeSecondsEstimate = 0.0; ///< thread-seconds inside Embree during them (0 unless RayTiming is on)
     CacheFrameStats cache;        ///< placement and shading of the frame
 };

@@ -15,15 +15,15 @@ namespace trc {
 
 static const CommandSpec &infoSpec() {
     static const CommandSpec spec{"info",
-                                  "SCENE.json [--json] [--sh-order N] [--sh-tolerance T] [--sh-order-policy lowest|fixed]",
+                                  "SCENE.json [--json] [--sh-order N] [--sh-tolerance T] [--sh-order-policy fixed|lowest]",
                                   "Describes a scene: objects, materials, lights, frames, the effects it calls for\n"
                                   "(glossy materials, what moves, emitters), and the cache plan: per material,\n"
                                   "irradiance records, radiance records of the lowest SH order within the band-limit\n"
                                   "tolerance, or per-pixel sampling of its glossy term.",
                                   {{"json", "", "", "print JSON instead of text"},
-                                   {"sh-order", "N", "20", "highest SH order radiance records may use (1..30)"},
+                                   {"sh-order", "N", "8", "the SH order of radiance records (1..30); with policy lowest the highest they may use"},
                                    {"sh-tolerance", "T", "0.05", "largest band-limit error a radiance record may leave"},
-                                   {"sh-order-policy", "lowest|fixed", "lowest", "each glossy material's lowest adequate order, or --sh-order for all"}},
+                                   {"sh-order-policy", "fixed|lowest", "fixed", "--sh-order for every glossy material, or each one's lowest adequate order (else sampled)"}},
                                   1};
     return spec;
 }

@@ -17,11 +17,15 @@ namespace trc {
 enum class CacheKind { Irradiance, Radiance, Sampled };
 
 struct PlanSettings {
-    int maxOrder = 20;          ///< --sh-order: highest SH order (bands 0..n-1) radiance records may use. Default 20.
-    double tolerance = 0.05;    ///< largest band-limit error a record may leave. Default 5%.
-    /// --sh-order-policy fixed: every glossy material gets radiance records of order maxOrder, whatever its
-    /// band-limit error (for studies of the order); default false (lowest adequate order, else sampled).
-    bool fixedOrder = false;
+    /// --sh-order: the SH order (bands 0..n-1) of radiance records; with the lowest policy the highest they may
+    /// use. Default 8 (tools/study, 2026-12-16: fixed order 8 is on the radiance + interpolated Pareto front of
+    /// every glossy shipped scene, where lowest up to 20 is 1.0-2.8x slower or 1.2-3x less accurate).
+    int maxOrder = 8;
+    double tolerance = 0.05;    ///< lowest policy: largest band-limit error a record may leave. Default 5%.
+    /// --sh-order-policy: fixed (default true) gives every glossy material radiance records of order maxOrder,
+    /// whatever its band-limit error (the records' error is smooth and beats sampling's noise); lowest gives
+    /// each its lowest order within the tolerance up to maxOrder, else samples its glossy term per pixel.
+    bool fixedOrder = true;
     double maxThetaDeg = 60.0;  ///< the error is the worst over theta_o = 0, 10, ..., this. Default 60 (as trc sh-table).
 };
 

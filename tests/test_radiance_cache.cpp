@@ -306,6 +306,7 @@ TEST_CASE("radiance mode: the shading plan follows the cache plan, and records t
                   {"name": "e", "sphere": {"radius": 1}, "material": "metal"}]})",
                                "plan.json");
     PlanSettings settings;
+    settings.fixedOrder = false; // the lowest policy under test
     settings.maxOrder = 10;
     const std::vector<MaterialPlan> plan = planMaterials(s, settings);
     GatherSettings g;

@@ -20,7 +20,8 @@ seed; delete --cache-dir after changing trc's pt), then a grid of runs over the 
           is diffuse mode there (bit-identical images), the summary says so.
   sweep:* radiance + interpolated at spp 8 [4], one setting moved from its default:
           accuracy 0.5,2 [2]; temporal-accuracy 0.05,0.2,0.4 [0.4]; max-lifespan 5,10,40 [5];
-          sh-order 4,8,12 (policy lowest) [8]; sh-order 4,8,12,20 with --sh-order-policy fixed [8];
+          sh-order 4,8,12 with --sh-order-policy lowest [8]; sh-order 4,8,12,20 with --sh-order-policy fixed [8]
+          (the sweep of trc's default policy has the default run as its centre);
           hemisphere 8,16 [8]. The SH sweeps only where the scene has glossy materials. A value
           equal to the default is not re-run: the default run is the sweep's centre.
   mitsuba Mitsuba 3 pt (tools/mitsuba_scene.py, llvm_ad_rgb) at spp 1,2,4,...,64 [1,4,16], only
@@ -308,7 +309,7 @@ class Run:
     def describe(self):
         s = f"{self.mode}" + (f" {self.temporal}" if self.temporal else "") + f" spp {self.spp}"
         if self.setting:
-            s += f" {SETTINGS[self.setting][0]} {self.value}" + (" (policy fixed)" if self.setting == "sh_order_fixed" else "")
+            s += f" {SETTINGS[self.setting][0]} {self.value}" + (f" (policy {POLICY[self.setting]})" if self.setting in POLICY else "")
         return s
 
     def cost(self):
@@ -325,6 +326,15 @@ class Run:
         if self.mode == "radiance" and self.scene.glossy:
             base *= 1.3
         return k * (base + 0.15 * self.spp)
+
+
+# The --sh-order-policy each SH sweep passes; the one equal to trc's default policy contains the default run.
+POLICY = {"sh_order": "lowest", "sh_order_fixed": "fixed"}
+
+
+def default_policy(setting, defaults):
+    """Whether the SH sweep `setting` runs trc's default --sh-order-policy (so the default run is its centre)."""
+    return POLICY.get(setting) == defaults.get("--sh-order-policy")
 
 
 def effective_default(scene, setting, defaults):
@@ -364,9 +374,9 @@ def plan(scenes, grid, defaults):
                 continue
             default = effective_default(sc, setting, defaults)
             for v in values:
-                if setting != "sh_order_fixed" and v == default:
+                if v == default and (setting not in POLICY or default_policy(setting, defaults)):
                     continue
-                opts = [SETTINGS[setting][0], str(v)] + (["--sh-order-policy", "fixed"] if setting == "sh_order_fixed" else [])
+                opts = [SETTINGS[setting][0], str(v)] + (["--sh-order-policy", POLICY[setting]] if setting in POLICY else [])
                 runs.append(Run(sc, "radiance", "interpolated", grid["sweep_spp"], f"sweep:{setting}", opts, setting, v))
         if sc.mitsuba:
             for spp in grid["mitsuba_spp"]:
@@ -628,7 +638,7 @@ def status_text(row, pool):
     return ("near" if row["relmse"] <= NEAR * best else "off") + f" ({pct})"
 
 
-def setting_table(rows, grid):
+def setting_table(rows, grid, defaults):
     """Per setting, the radiance+interpolated runs of each value and where they lie against the family's front
     and against the other values of the same setting. Returns (lines, {setting: status dict})."""
     family = fam_rows(rows, "radiance", "interpolated", grid_only=False)
@@ -665,9 +675,9 @@ def setting_table(rows, grid):
         runs = [r for r in family if r["group"] == f"sweep:{setting}"]
         if not runs:
             continue
-        fixed = setting == "sh_order_fixed"
-        add(setting, SETTINGS[setting][2], col, runs if fixed else runs + centre,
-            lambda r, fixed=fixed: not fixed and r["group"] == "grid")
+        centred = setting not in POLICY or default_policy(setting, defaults)
+        add(setting, SETTINGS[setting][2], col, runs + centre if centred else runs,
+            lambda r, centred=centred: centred and r["group"] == "grid")
     add("spp", "spp (default settings)", "spp", [r for r in family if r["group"] == "grid"], lambda r: False)
     return lines, status
 
@@ -726,7 +736,7 @@ def scene_summary(sc, rows, notes, grid, defaults, refs):
                      f"{fmt_num(best_pt['relmse'])} in {fmt_num(best_pt['seconds'])} s; no radiance+interpolated run has "
                      f"relMSE ≤ that in less time{extra}.")
         L.append("")
-    lines, status = setting_table(rows, grid)
+    lines, status = setting_table(rows, grid, defaults)
     if lines:
         L.append("### Settings against the radiance + interpolated Pareto front")
         L.append("")
@@ -758,10 +768,11 @@ def defaults_section(scenes, statuses, defaults):
                 f"{sc.name} {sc.render_block.get('spp', '-')}" for sc in scenes) + ")"
         else:
             opt = SETTINGS[setting][0]
-            label = f"`{opt}`" + (" with `--sh-order-policy fixed`" if setting == "sh_order_fixed" else "")
-            default = defaults.get(opt, "?") + (f" (policy {defaults.get('--sh-order-policy', '?')})" if setting == "sh_order" else "")
-            if setting == "sh_order_fixed":
-                default = f"not the default (policy {defaults.get('--sh-order-policy', '?')})"
+            label = f"`{opt}`" + (f" with `--sh-order-policy {POLICY[setting]}`" if setting in POLICY else "")
+            default = defaults.get(opt, "?")
+            if setting in POLICY:
+                default = (f"{default} (policy {POLICY[setting]})" if default_policy(setting, defaults)
+                           else f"not the default (policy {defaults.get('--sh-order-policy', '?')})")
         cells = []
         for sc in scenes:
             st = statuses.get(sc.name, {}).get(setting)
@@ -813,11 +824,12 @@ def plots(args, sc, rows, stats_by_id):
         pts = [r for r in family if r["group"] == f"sweep:{setting}"]
         if not pts:
             continue
-        series_s = {"lowest" if setting == "sh_order" else "interpolated": [(float(r[col]), r["relmse"], r["seconds"]) for r in pts + centre]}
+        with_centre = lambda st, runs: runs + (centre if st not in POLICY or default_policy(st, args.defaults) else [])
+        series_s = {"lowest" if setting == "sh_order" else "interpolated": [(float(r[col]), r["relmse"], r["seconds"]) for r in with_centre(setting, pts)]}
         if setting == "sh_order":
             fixed = [r for r in family if r["group"] == "sweep:sh_order_fixed"]
             if fixed:
-                series_s["fixed"] = [(float(r[col]), r["relmse"], r["seconds"]) for r in fixed]
+                series_s["fixed"] = [(float(r[col]), r["relmse"], r["seconds"]) for r in with_centre("sh_order_fixed", fixed)]
         default = float(centre[0][col]) if centre else None
         panels.append((SETTINGS[setting][2].replace(" (policy lowest)", ""), default,
                        setting in ("accuracy", "temporal_accuracy"), series_s))
@@ -893,6 +905,7 @@ def main(argv=None):
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
+    args.defaults = defaults
     planned = plan(scenes, args.grid, defaults)
     total = sum(len(r) for r, _ in planned) + sum(1 + sc.mitsuba for sc in scenes)
     if args.dry_run:

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <iostream>
 #include <optional>
 #include <unistd.h>
@@ -166,6 +167,13 @@ static std::string outOfMemory(const RenderJob &job, RenderMode mode) {
     return line;
 }
 
+/// Takes and releases one frame's buffer, so a render that cannot hold a frame fails at once (std::bad_alloc)
+/// rather than after pass 1 has placed its records. The empty asm makes the pointer escape, so the allocation is made.
+static void probeFrameBuffer(const RenderJob &job) {
+    const std::unique_ptr<Color3f[]> buffer(new Color3f[size_t(job.render.width) * size_t(job.render.height)]);
+    asm volatile("" : : "g"(buffer.get()) : "memory");
+}
+
 int renderCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(renderCommandSpec(), argv);
     if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
@@ -196,6 +204,7 @@ int renderCommand(const std::vector<std::string> &argv) {
     makeOutputDir(job.outDir); // only now: bad input leaves nothing behind
     std::vector<std::string> written; // the files this run made, removed if it runs out of memory
     try {
+        probeFrameBuffer(job);
         if (saved) removeStaleTemporaries(job.outDir);
         Checkpoint checkpoint;
         checkpoint.header = header;

@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <functional>
 #include <iterator>
 #include <memory>
@@ -52,11 +53,22 @@ constexpr double kThetaMin = 1e-4;
 
 double thetaEdge(int i) { return i == 0 ? 0.0 : kThetaMin * std::pow(M_PI / kThetaMin, double(i - 1) / (kThetaBins - 1)); }
 
+/// The inner theta' edges 1..kThetaBins-1, computed once (binning 400000 samples per case).
+const std::vector<double> &innerEdges() {
+    static const std::vector<double> edges = [] {
+        std::vector<double> e;
+        for (int i = 1; i < kThetaBins; ++i) e.push_back(thetaEdge(i));
+        return e;
+    }();
+    return edges;
+}
+
 int binOf(const Frame &axis, const Vector3f &w) {
     const Vector3f l = axis.toLocal(w);
     const double theta = std::acos(std::clamp(double(l.z()), -1.0, 1.0));
-    int i = 0;
-    while (i + 1 < kThetaBins && theta >= thetaEdge(i + 1)) ++i;
+    // The last bin i with theta >= thetaEdge(i).
+    const std::vector<double> &edges = innerEdges();
+    const int i = int(std::upper_bound(edges.begin(), edges.end(), theta) - edges.begin());
     double phi = std::atan2(l.y(), l.x());
     if (phi < 0.0) phi += 2.0 * M_PI;
     return i * kPhiBins + std::min(kPhiBins - 1, int(phi / (2.0 * M_PI) * kPhiBins));

@@ -72,9 +72,11 @@ static nlohmann::json temporalFrameJson(const TemporalFrameStats &ts) {
     j["records_replaced"] = ts.replaced;
     j["records_alive"] = ts.alive;
     j["records_expired"] = ts.expired;
+    j["records_change_ended"] = ts.changeEnded;
     j["lifespan_histogram"] = ts.lifespanHistogram;
     j["records_never_expiring"] = ts.neverExpire;
     j["seconds_estimate"] = ts.secondsEstimate;
+    j["seconds_change_detection"] = ts.secondsChangeDetection;
     return j;
 }
 
@@ -268,7 +270,7 @@ int renderCommand(const std::vector<std::string> &argv) {
         if (temporalCache) {
             TemporalJob tj{job.firstFrame, job.lastFrame, job.render, job.cache, job.temporal, temporal.mode, temporal.neverExpire, effects.lightsMove(), job.quiet};
             auto sink = [&](int f, const FrameResult &result, const TemporalFrameStats &ts, const std::vector<RecordLife> &lives) {
-                const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, job.temporal.maxLifespan);
+                const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, std::min(job.temporal.maxLifespan, count));
                 writeFrame(f, result, ts.secondsFrame, temporalFrameJson(ts), &debug);
             };
             renderTemporalSequence(accel, plan, tj, sink, &state,

@@ -42,6 +42,15 @@ template <class Field> OptionValue number(Field field) {
     return value(field, [](const OptionText &t) { return parseFloat(t.text, t.where); });
 }
 
+/// A lifespan cap in frames (1..100000), or inf: kNever, no cap (printed "inf").
+template <class Field> OptionValue lifespanCap(Field field) {
+    return {[=](const OptionText &t, const Scene &, RenderJob &j) { field(j) = t.text == "inf" ? kNever : parseInt(t.text, t.where, 1, 100000); },
+            [=](const RenderJob &j) -> nlohmann::json {
+                if (field(j) == kNever) return "inf";
+                return field(j);
+            }};
+}
+
 template <class Field> OptionValue unsigned64(Field field) {
     return value(field, [](const OptionText &t) { return parseUInt64(t.text, t.where); });
 }
@@ -146,8 +155,12 @@ std::vector<RenderOption> makeRenderOptions() {
          "temporal", kResult, choice(temporalModeNames(), [](auto &j) -> auto & { return j.temporal.mode; })},
         {"temporal-accuracy", "A", "temporal: a^t, the largest relative change of light a record may see in its life", kScene, "temporal_accuracy", kResult,
          positive([](auto &j) -> auto & { return j.temporal.accuracy; })},
-        {"max-lifespan", "N", "temporal: delta_t_max, the longest life of a record in frames", kScene, "max_lifespan", kResult,
-         integer(1, 100000, [](auto &j) -> auto & { return j.temporal.maxLifespan; })},
+        {"max-lifespan", "N|inf", "temporal: delta_t_max, the longest life of a record in frames, or inf: no cap (change detection ends lives)", kScene,
+         "max_lifespan", kResult, lifespanCap([](auto &j) -> auto & { return j.temporal.maxLifespan; })},
+        {"change-detection", onOffNames().list("|"),
+         "temporal: end a record's life at the frame anything that moves can have changed its light (objects entering its view or its hits' shadow "
+         "rays, motions that start, stop or jump, lights that appear); the camera never does",
+         kScene, "change_detection", kResult, choice(onOffNames(), [](auto &j) -> auto & { return j.temporal.detectChanges; })},
         {"temporal-tau", tauKindNames().list("|"),
          "temporal: a radiance record's change as that of the irradiance it implies, or the relative L2 change of its coefficients", kScene, "temporal_tau", kResult,
          choice(tauKindNames(), [](auto &j) -> auto & { return j.temporal.tau; })},

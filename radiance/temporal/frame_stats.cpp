@@ -9,11 +9,13 @@ void TemporalFrameStats::write(BinaryWriter &w) const {
     w.put(replaced);
     w.put(alive);
     w.put(expired);
+    w.put(changeEnded);
     w.putVector(lifespanHistogram);
     w.put(neverExpire);
     w.put(secondsEstimate);
     w.put(secondsFrame);
     w.put(embreeSecondsEstimate);
+    w.put(secondsChangeDetection);
     cache.write(w);
 }
 
@@ -23,11 +25,13 @@ TemporalFrameStats TemporalFrameStats::read(BinaryReader &in) {
     in.get(s.replaced);
     in.get(s.alive);
     in.get(s.expired);
+    in.get(s.changeEnded);
     s.lifespanHistogram = in.getVector<uint64_t>();
     in.get(s.neverExpire);
     in.get(s.secondsEstimate);
     in.get(s.secondsFrame);
     in.get(s.embreeSecondsEstimate);
+    in.get(s.secondsChangeDetection);
     s.cache = CacheFrameStats::read(in);
     return s;
 }

@@ -9,18 +9,24 @@
 
 namespace trc {
 
+/// The most bins of a frame's lifespan histogram: the last one counts every finite lifespan at least this long.
+inline constexpr int kLifespanBins = 64;
+
 /// What one frame of a temporal sequence did.
 struct TemporalFrameStats {
     uint64_t created = 0;   ///< new hemisphere samplings, replacements included
     uint64_t replaced = 0;  ///< records replaced at the end of their life
     uint64_t alive = 0;     ///< records used by the frame
     uint64_t expired = 0;   ///< records whose life ended at this frame (replaced or dropped)
-    /// Lifespans of the alive records: lifespanHistogram[n - 1] for n = 1..maxLifespan; neverExpire counts the rest.
+    uint64_t changeEnded = 0; ///< lives change detection ended at the next frame (docs/algorithms.md §1.8)
+    /// Lifespans of the alive records: lifespanHistogram[n - 1] for n = 1..min(maxLifespan, kLifespanBins), the last bin
+    /// also counting longer finite ones; neverExpire counts the rest.
     std::vector<uint64_t> lifespanHistogram;
     uint64_t neverExpire = 0;
     double secondsEstimate = 0.0; ///< reprojection estimates of the new records (pass 1)
     double secondsFrame = 0.0;    ///< wall time of all the frame's work in both passes (expiry, replacements, placement, estimates, shading)
     double embreeSecondsEstimate = 0.0; ///< thread-seconds inside Embree during them (0 unless RayTiming is on)
+    double secondsChangeDetection = 0.0; ///< change detection over the step to the next frame, end values included (pass 1)
     CacheFrameStats cache;        ///< placement and shading of the frame
 
     /// Checkpoints (core/util/binary_io.h): every field above, in order.

@@ -9,7 +9,8 @@ namespace {
 
 /// One store's part of a journal entry after pass 1 of frame t: the records made since the last entry (from
 /// index `since`), then what frame t changed in the older ones: the radii of those alive at t (neighbour
-/// clamping) and the successors of those whose life ended at t.
+/// clamping), the successors of those whose life ended at t, and the lifespans and end values change detection
+/// gave those alive at t.
 template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, size_t since, int t) {
     w.put(uint64_t(store.records.size() - since));
     for (size_t i = since; i < store.records.size(); ++i) store.records[i].write(w);
@@ -25,6 +26,9 @@ template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, 
         w.put(p.born.radius);
         w.put(p.born.unclampedRadius);
         w.put(int32_t(p.successor));
+        w.put(int32_t(p.n));
+        w.put(uint8_t(p.end.has_value()));
+        if (p.end) p.end->write(w);
     }
 }
 
@@ -40,6 +44,9 @@ template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t
         in.get(p.born.radius);
         in.get(p.born.unclampedRadius);
         p.successor = in.get<int32_t>();
+        p.n = in.get<int32_t>();
+        if (p.n < 1) in.fail("an update of record " + std::to_string(i) + " to lifespan " + std::to_string(p.n));
+        if (in.get<uint8_t>()) p.end = R::read(in);
     }
     for (size_t i = 0; i < store.records.size(); ++i)
         if (store.records[i].successor < -1 || store.records[i].successor >= int64_t(store.records.size()))

@@ -15,6 +15,9 @@ template <class R> void Persistent<R>::write(BinaryWriter &w) const {
     w.put(uint8_t(estimate.has_value()));
     if (estimate) estimate->write(w);
     w.put(int32_t(successor));
+    view.write(w);
+    w.put(uint8_t(end.has_value()));
+    if (end) end->write(w);
 }
 
 template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t objects) {
@@ -29,6 +32,8 @@ template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t ob
     if (p.n < 1) in.fail("a record with lifespan " + std::to_string(p.n));
     if (in.get<uint8_t>()) p.estimate = R::read(in);
     p.successor = in.get<int32_t>();
+    p.view = RecordView::read(in);
+    if (in.get<uint8_t>()) p.end = R::read(in);
     return p;
 }
 

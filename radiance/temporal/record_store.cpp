@@ -1,6 +1,7 @@
 #include "radiance/temporal/record_store.h"
 
 #include "core/util/sampling.h"
+#include "core/util/timer.h"
 #include "radiance/temporal/reprojection.h"
 #include "radiance/temporal/temporal_record.h"
 
@@ -69,6 +70,18 @@ Color3f reshaded(const StepContext &c, const StepContext &next, const Hit &h, co
     return (L + after - before).max(0.0f);
 }
 
+/// A record's placement carried by its object's motion d.
+RecordPlacement carried(const RecordPlacement &at, const Similarity &d) {
+    RecordPlacement out = at;
+    out.p = d.point(at.p);
+    out.n = d.normal(at.n);
+    out.ng = d.normal(at.ng);
+    return out;
+}
+
+/// Seed salt of end values (docs/algorithms.md §1.8), apart from the replacement gathered at the same pixel a frame later.
+constexpr uint64_t kEndSalt = 0x9e3779b97f4a7c15ull;
+
 /// The record's value at t + 1 estimated from its gather at t (docs/algorithms.md §1.5), at its birth pose.
 template <class R> R predicted(const StepContext &c, const StepContext &next, const Persistent<R> &p, size_t index, RayCounters &rays) {
     const Scene &scene = c.accel.scene();
@@ -97,7 +110,10 @@ template <class R> Similarity Store<R>::toFrame(const Scene &scene, const Persis
 template <class R> R Store<R>::valueAt(const Scene &scene, const Persistent<R> &p, int t, TemporalMode mode) const {
     R v = p.born;
     if (mode == TemporalMode::Extrapolated && p.estimate) v = blend(p.born, *p.estimate, float(t - p.t0));
-    if (mode == TemporalMode::Interpolated && p.successor >= 0) {
+    if (mode == TemporalMode::Interpolated && p.end) {
+        // docs/algorithms.md §1.8: a life a detected change ended is a piece of its own, from born at t0 to end at t0 + n - 1.
+        v = p.n > 1 ? blend(p.born, *p.end, float(t - p.t0) / float(p.n - 1)) : p.born;
+    } else if (mode == TemporalMode::Interpolated && p.successor >= 0) {
         const Persistent<R> &s = records[size_t(p.successor)];
         const R next = s.moves ? moved(s.born, p.bornPose * s.bornPose.inverse()) : s.born;
         v = blend(p.born, next, float(t - p.t0) / float(p.n));
@@ -120,10 +136,7 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
         const Persistent<R> &old = records[due[k]];
         const Similarity d = toFrame(scene, old, c.frame);
         Persistent<R> &p = fresh[k];
-        p.at = old.at;
-        p.at.p = d.point(old.at.p);
-        p.at.n = d.normal(old.at.n);
-        p.at.ng = d.normal(old.at.ng);
+        p.at = carried(old.at, d);
         p.moves = old.moves;
         p.bornPose = old.moves ? pose(scene, old.at.object, c.frame) : Similarity();
         p.t0 = c.frame;
@@ -189,6 +202,37 @@ void Store<R>::adopt(const StepContext &c, FrameCaches &caches, std::vector<Plac
     }
 }
 
+template <class R> void Store<R>::detect(const StepContext &c, TemporalFrameStats &stats) {
+    const Timer timer;
+    const Scene &scene = c.accel.scene();
+    std::vector<uint8_t> ends(records.size(), 0);
+    std::vector<RayCounters> rays(records.size());
+    tbb::parallel_for(size_t(0), records.size(), [&](size_t i) {
+        const Persistent<R> &p = records[i];
+        if (!p.aliveAt(c.frame)) return;
+        const RecordView v = p.moves ? viewAt(p.view, toFrame(scene, p, c.frame)) : p.view;
+        ends[i] = c.sources->changed(c.accel, v, p.t0, c.frame, rays[i]);
+    });
+    std::vector<size_t> cut;
+    for (size_t i = 0; i < records.size(); ++i)
+        if (ends[i]) cut.push_back(i);
+    // Interpolated: each cut life born before this frame ends its piece at its value now, gathered anew (one born now
+    // is its own value at the one frame it has).
+    if (c.job.mode == TemporalMode::Interpolated)
+        tbb::parallel_for(size_t(0), cut.size(), [&](size_t k) {
+            Persistent<R> &p = records[cut[k]];
+            if (p.t0 == c.frame) return;
+            const Similarity d = toFrame(scene, p, c.frame);
+            PCG32 rng = recordRng(c.job.render, c.frame, p.pixel ^ kEndSalt);
+            const R e = gatherAt(p.born, carried(p.at, d), movedFrame(recordFrame(p.born), d), c, rng, rays[cut[k]], nullptr);
+            p.end = p.moves ? moved(e, d.inverse()) : e;
+        });
+    for (size_t i : cut) records[i].n = c.frame + 1 - records[i].t0;
+    for (const RayCounters &r : rays) stats.cache.recordRays += r;
+    stats.changeEnded += cut.size();
+    stats.secondsChangeDetection += timer.seconds();
+}
+
 template <class R> void Store<R>::estimate(const StepContext &c, const StepContext *next, TemporalFrameStats &stats) {
     std::vector<size_t> born;
     double total = 0.0;
@@ -202,6 +246,10 @@ template <class R> void Store<R>::estimate(const StepContext &c, const StepConte
     std::vector<RayCounters> rays(born.size());
     tbb::parallel_for(size_t(0), born.size(), [&](size_t k) {
         Persistent<R> &p = records[born[k]];
+        if (c.sources) {
+            p.view = recordView(p.trace, recordFrame(p.born), p.at.p, c.accel.bounds());
+            p.view.touched = c.sources->touching(p.view, c.frame);
+        }
         if (!next || c.job.neverExpire) {
             p.n = c.job.neverExpire ? kNever : c.job.temporal.maxLifespan;
         } else {

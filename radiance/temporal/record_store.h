@@ -8,15 +8,12 @@
 #pragma once
 
 #include "radiance/modes/placement.h"
+#include "radiance/temporal/change_detection.h"
 #include "radiance/temporal/sequence.h"
 
-#include <limits>
 #include <optional>
 
 namespace trc {
-
-/// The lifespan of records that never expire (auto mode with no lighting change).
-inline constexpr int kNever = std::numeric_limits<int>::max();
 
 /// One frame's scene state and what the steps of a frame share.
 struct StepContext {
@@ -26,6 +23,7 @@ struct StepContext {
     const ShadingPlan &plan;
     const TemporalJob &job;
     int frame;
+    const ChangeSources *sources = nullptr; ///< what can change light over the sequence; null: no change detection
     /// The same frame as the cache modes see it.
     FrameContext frameContext() const { return {accel, emitters, camera, frame, job.render, job.cache, plan}; }
 };
@@ -42,6 +40,10 @@ template <class R> struct Persistent {
     int t0 = 0, n = kNever;     ///< birth frame and lifespan
     std::optional<R> estimate;  ///< the reprojection estimate of its value at t0 + 1
     int successor = -1;         ///< its replacement at t0 + n (index in the same store)
+    RecordView view;            ///< what its gather saw, for change detection (docs/algorithms.md §1.8)
+    /// Interpolated, where a detected change ended its life: its value gathered at t0 + n - 1, the last frame before
+    /// the change, which its piece of the chain ends at (it does not blend across the change into its successor).
+    std::optional<R> end;
     GatherTrace trace;          ///< its gather, until the estimate is made
     bool aliveAt(int t) const { return t >= t0 && (n == kNever || t - t0 < n); }
     /// Its life ends at frame t: it is replaced there, or dropped.
@@ -78,6 +80,9 @@ public:
     /// The lifespans of the records born at frame t, from the reprojection estimate of their light at t + 1
     /// (next: frame t + 1; null at the sequence's last frame).
     void estimate(const StepContext &c, const StepContext *next, TemporalFrameStats &stats);
+    /// Change detection (docs/algorithms.md §1.8): ends at t + 1 the life of every record alive at t whose light can
+    /// have changed over step t -> t + 1; interpolated gathers the end value at t of those born before t.
+    void detect(const StepContext &c, TemporalFrameStats &stats);
 };
 
 /// Both kinds' stores of a sequence.

@@ -14,12 +14,12 @@ namespace trc {
 namespace {
 
 /// Pass 1 at frame t (and, in the one-pass modes, the frame's caches for shading).
-void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const TemporalJob &job, int t, TemporalSequence &seq, FrameCaches &caches,
-                 TemporalFrameStats &stats) {
+void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const TemporalJob &job, const ChangeSources *sources, int t, TemporalSequence &seq,
+                 FrameCaches &caches, TemporalFrameStats &stats) {
     accel.setFrame(float(t));
     const Emitters emitters(accel);
     const Camera camera = frameCamera(accel.scene(), t, job.render);
-    const StepContext c{accel, emitters, camera, plan, job, t};
+    const StepContext c{accel, emitters, camera, plan, job, t, sources};
     seq.irradiance.expire(c, stats);
     seq.radiance.expire(c, stats);
     seq.fill(c, caches, job.mode);
@@ -37,12 +37,16 @@ void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const 
         if (nextAccel) nextAccel->setFrame(float(t + 1));
         nextEmitters.emplace(na);
         nextCamera.emplace(frameCamera(accel.scene(), t + 1, job.render));
-        next.emplace(StepContext{na, *nextEmitters, *nextCamera, plan, job, t + 1});
+        next.emplace(StepContext{na, *nextEmitters, *nextCamera, plan, job, t + 1, sources});
     }
     seq.irradiance.estimate(c, next ? &*next : nullptr, stats);
     seq.radiance.estimate(c, next ? &*next : nullptr, stats);
     stats.secondsEstimate = t0.seconds();
     stats.embreeSecondsEstimate = (RayTiming::totals() - embree0).seconds;
+    if (sources && t < job.lastFrame) {
+        seq.irradiance.detect(c, stats);
+        seq.radiance.detect(c, stats);
+    }
     seq.irradiance.census(t, stats);
     seq.radiance.census(t, stats);
 }
@@ -74,15 +78,18 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
     std::optional<Accel> next;
     if (job.lightsMove && !job.neverExpire) next.emplace(accel.scene());
     const bool twoPass = job.mode == TemporalMode::Interpolated;
+    // docs/algorithms.md §1.8: where something moves, records' lives end at the changes it can make.
+    std::optional<ChangeSources> sources;
+    if (job.temporal.detectChanges && !job.neverExpire) sources.emplace(accel.scene(), job.firstFrame, job.lastFrame);
     const int firstRecords = std::max(job.firstFrame, state.recordsNext);
     ProgressReporter records(uint64_t(std::max(0, job.lastFrame - firstRecords + 1)), "records (pass 1 of 2)", job.quiet || !twoPass);
     for (int t = firstRecords; t <= job.lastFrame; ++t) {
         TemporalFrameStats stats;
-        stats.lifespanHistogram.assign(size_t(job.temporal.maxLifespan), 0);
+        stats.lifespanHistogram.assign(size_t(std::min(job.temporal.maxLifespan, kLifespanBins)), 0);
         accel.setFrame(float(t)); // the caches' octree spans frame t's scene (not the previous frame's)
         const Timer t0;
         FrameCaches caches(accel.bounds(), job.cache);
-        recordsPass(accel, next ? &*next : nullptr, plan, job, t, seq, caches, stats);
+        recordsPass(accel, next ? &*next : nullptr, plan, job, sources ? &*sources : nullptr, t, seq, caches, stats);
         stats.secondsFrame = t0.seconds();
         state.recordsNext = t + 1;
         if (twoPass) {

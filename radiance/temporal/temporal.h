@@ -6,10 +6,14 @@
 #include "core/util/enum_names.h"
 #include "core/util/math.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace trc {
+
+/// The lifespan of a record that never expires, and the --max-lifespan of no cap (inf).
+inline constexpr int kNever = std::numeric_limits<int>::max();
 
 /// The temporal modes: what each reuses, and the value a record takes over its life (docs/algorithms.md §1.1, 1.4).
 enum class TemporalMode {
@@ -30,8 +34,11 @@ struct TemporalSettings {
     TemporalMode mode = TemporalMode::Auto; ///< --temporal, default auto
     /// --temporal-accuracy a^t: the largest relative change of light a record may see in its life. Default 0.1.
     float accuracy = 0.1f;
-    /// --max-lifespan delta_t_max in frames: the prediction looks one frame ahead only. Default 20.
-    int maxLifespan = 20;
+    /// --max-lifespan delta_t_max in frames, or kNever (inf, the default): no cap. Change detection
+    /// (docs/algorithms.md §1.8) ends lives where the one-frame prediction cannot see a change coming.
+    int maxLifespan = kNever;
+    /// --change-detection: end a record's life where anything that moves can have changed its light. Default on.
+    bool detectChanges = true;
     /// --temporal-tau for radiance records, default irradiance (on glossy-spheres, 60 frames: 31% fewer records than
     /// l2 at the same flicker and relMSE, README).
     TauKind tau = TauKind::Irradiance;

@@ -49,10 +49,16 @@ std::vector<Scene> hardScenes() {
 
 constexpr TemporalMode kTemporalModes[] = {TemporalMode::Lifespan, TemporalMode::Extrapolated, TemporalMode::Interpolated};
 
-/// A sequence in a cache mode with record reuse by `mode` and delta_t_max = maxLifespan.
-std::vector<test::SequenceFrame> sequence(const Scene &scene, bool radiance, TemporalMode mode, int size, int spp, int maxLifespan = 20) {
+/// Temporal settings with delta_t_max = maxLifespan (kNever: none, the default) and change detection on or off.
+TemporalSettings temporalSettings(int maxLifespan, bool detectChanges = true) {
     TemporalSettings ts;
     ts.maxLifespan = maxLifespan;
+    ts.detectChanges = detectChanges;
+    return ts;
+}
+
+/// A sequence in a cache mode with record reuse by `mode`, by default with trc's temporal defaults.
+std::vector<test::SequenceFrame> sequence(const Scene &scene, bool radiance, TemporalMode mode, int size, int spp, const TemporalSettings &ts = {}) {
     return test::renderTemporal(scene, radiance, 0, scene.frames - 1, test::smallSettings(size, size, spp, 3), mode, 2, ts);
 }
 
@@ -86,7 +92,7 @@ TEST_CASE("hard scenes: the animated ones in every temporal mode give finite pix
         for (bool radiance : {false, true})
             for (TemporalMode mode : kTemporalModes) {
                 INFO(scene.name << (radiance ? " radiance " : " diffuse ") << temporalModeNames().name(mode));
-                const std::vector<test::SequenceFrame> frames = sequence(scene, radiance, mode, 20, 1, 6);
+                const std::vector<test::SequenceFrame> frames = sequence(scene, radiance, mode, 20, 1, temporalSettings(6));
                 REQUIRE(frames.size() == size_t(scene.frames));
                 for (size_t f = 0; f < frames.size(); ++f) {
                     INFO("frame " << f);
@@ -122,34 +128,38 @@ TEST_CASE("hard scenes: no light leaks through the gap under the wall", "[hard]"
     }
 }
 
-TEST_CASE("hard scenes: a light that enters after frame 10 (E(t) = 0, then > 0) shows within delta_t_max frames in every temporal mode", "[hard][temporal]") {
+TEST_CASE("hard scenes: a light that enters at frame 11 shows at once in every temporal mode, with no delta_t_max", "[hard][temporal]") {
+    // scenes/hard/late-light.json: the lamp is far outside the room until frame 10 and in it from frame 11.
     const Scene scene = loadScene(test::sourcePath("scenes/hard/late-light.json"));
-    constexpr int kEnters = 11, kMaxLifespan = 5;
+    constexpr int kEnters = 11;
     const RenderSettings rs = test::smallSettings(24, 24, 2, 3);
     for (bool radiance : {false, true}) {
         const std::vector<Image> off = perFrame(scene, radiance, rs);
-        for (TemporalMode mode : kTemporalModes) {
-            const std::vector<test::SequenceFrame> frames = sequence(scene, radiance, mode, 24, 2, kMaxLifespan);
-            int shows = -1; // the first frame from which the image stays within 5% of per-frame caching's
-            for (int f = 0; f < scene.frames; ++f) {
-                const double m = meanLuminance(frames[size_t(f)].image), ref = meanLuminance(off[size_t(f)]);
-                INFO((radiance ? "radiance " : "diffuse ") << temporalModeNames().name(mode) << " frame " << f << ": mean " << m << ", per-frame caching " << ref);
-                if (f < kEnters) CHECK(m == 0.0);
-                else CHECK(ref > 0.0);
-                if (f >= kEnters && std::abs(m - ref) <= 0.05 * ref && shows < 0) shows = f;
-                if (std::abs(m - ref) > 0.05 * ref) shows = -1;
+        for (TemporalMode mode : kTemporalModes)
+            for (bool detect : {true, false}) {
+                const std::vector<test::SequenceFrame> frames = sequence(scene, radiance, mode, 24, 2, temporalSettings(kNever, detect));
+                int wrong = 0; // frames from kEnters on more than 5% off per-frame caching's mean
+                for (int f = 0; f < scene.frames; ++f) {
+                    const double m = meanLuminance(frames[size_t(f)].image), ref = meanLuminance(off[size_t(f)]);
+                    INFO((radiance ? "radiance " : "diffuse ") << temporalModeNames().name(mode) << (detect ? "" : " without change detection") << " frame " << f
+                                                               << ": mean " << m << ", per-frame caching " << ref);
+                    if (f < kEnters) CHECK(m == 0.0);
+                    else REQUIRE(ref > 0.0);
+                    if (f >= kEnters && std::abs(m - ref) > 0.05 * ref) ++wrong;
+                    if (detect) CHECK(!(f >= kEnters && std::abs(m - ref) > 0.05 * ref));
+                }
+                INFO((radiance ? "radiance " : "diffuse ") << temporalModeNames().name(mode) << ": " << wrong << " frames more than 5% off, change detection "
+                                                           << (detect ? "on" : "off"));
+                // Without change detection and delta_t_max the records of the dark room live on: the light is missing.
+                if (!detect) CHECK(wrong > 0);
             }
-            INFO((radiance ? "radiance " : "diffuse ") << temporalModeNames().name(mode) << ": the light's indirect effect shows fully from frame " << shows);
-            CHECK(shows >= kEnters);
-            CHECK(shows <= kEnters + kMaxLifespan);
-        }
     }
 }
 
-TEST_CASE("hard scenes: after 20 static frames a sudden motion shows within delta_t_max frames; a long delta_t_max ghosts", "[hard][temporal][ghosting]") {
+TEST_CASE("hard scenes: after 20 static frames a sudden motion ghosts for at most one frame with no delta_t_max", "[hard][temporal][ghosting]") {
     // scenes/ghosting.json: the ball rests until frame 20 and rolls until frame 30.
     const Scene scene = loadScene(test::sourcePath("scenes/ghosting.json"));
-    constexpr int kStops = 30;
+    constexpr int kStarts = 20, kStops = 30;
     const RenderSettings rs = test::smallSettings(32, 32, 2, 2);
     const std::vector<Image> off = perFrame(scene, false, rs);
     // Where the motion changes per-frame caching's image by more than 10%: where a ghost would show.
@@ -168,21 +178,29 @@ TEST_CASE("hard scenes: after 20 static frames a sudden motion shows within delt
         }
         return rel / double(moved.size());
     };
-    // The frames after the motion stops until the error stays within 1.5x that of the static frames 5..19.
-    auto ghostFrames = [&](const std::vector<test::SequenceFrame> &frames) {
+    // The frames after `from` until the error stays within 1.5x that of the static frames 5..19.
+    auto ghostFrames = [&](const std::vector<test::SequenceFrame> &frames, int from, int to) {
         double still = 0.0;
-        for (int f = 5; f < 20; ++f) still = std::max(still, relMse(frames, f));
-        int last = kStops - 1;
-        for (int f = kStops; f < scene.frames; ++f)
+        for (int f = 5; f < kStarts; ++f) still = std::max(still, relMse(frames, f));
+        int last = from - 1;
+        for (int f = from; f < to; ++f)
             if (relMse(frames, f) > 1.5 * still) last = f;
-        return last - (kStops - 1);
+        return last - (from - 1);
     };
     for (TemporalMode mode : kTemporalModes) {
-        const int shortGhost = ghostFrames(sequence(scene, false, mode, 32, 2, 5)), longGhost = ghostFrames(sequence(scene, false, mode, 32, 2, 40));
-        INFO(temporalModeNames().name(mode) << " on the " << moved.size() << " pixels the motion changes: ghosted for " << shortGhost
-                                    << " frames after the motion with delta_t_max 5, " << longGhost << " with delta_t_max 40");
-        CHECK(shortGhost <= 5);
-        CHECK(longGhost > 5);
+        const std::vector<test::SequenceFrame> detected = sequence(scene, false, mode, 32, 2);
+        // The motion's start shows at once: its first three frames are within 1.5x the static error. Later frames of the
+        // steady motion carry the a^t error of the lives tau gives in the lifespan and extrapolated modes; interpolated's
+        // stay within it throughout.
+        const int afterStop = ghostFrames(detected, kStops, scene.frames),
+                  afterStart = ghostFrames(detected, kStarts, mode == TemporalMode::Interpolated ? kStops : kStarts + 3);
+        const int blind = ghostFrames(sequence(scene, false, mode, 32, 2, temporalSettings(40, false)), kStops, scene.frames);
+        INFO(temporalModeNames().name(mode) << " on the " << moved.size() << " pixels the motion changes: ghosted for " << afterStart
+                                            << " frames after the motion starts (of " << (mode == TemporalMode::Interpolated ? kStops - kStarts : 3) << ") and " << afterStop << " after it stops with no delta_t_max, " << blind
+                                            << " with delta_t_max 40 and no change detection");
+        CHECK(afterStart <= 1);
+        CHECK(afterStop <= 1);
+        CHECK(blind > 5);
     }
 }
 

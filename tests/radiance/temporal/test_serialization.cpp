@@ -157,6 +157,11 @@ template <class R> Persistent<R> sample(Values &v, const Persistent<R> *) {
     p.n = v.next<int>();
     p.estimate = sample(v, (const R *)nullptr);
     p.successor = v.next<int>();
+    p.view.view = Box3f(Point3f(v.next<float>(), v.next<float>(), v.next<float>()), Point3f(v.next<float>(), v.next<float>(), v.next<float>()));
+    p.view.hits = Box3f(Point3f(v.next<float>(), v.next<float>(), v.next<float>()), Point3f(v.next<float>(), v.next<float>(), v.next<float>()));
+    p.view.samples = {Point3f(v.next<float>(), v.next<float>(), v.next<float>()), Point3f(v.next<float>(), v.next<float>(), v.next<float>())};
+    p.view.touched = v.next<uint64_t>();
+    p.end = sample(v, (const R *)nullptr);
     return p;
 }
 template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b) {
@@ -170,6 +175,14 @@ template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b
     REQUIRE(a.estimate.has_value() == b.estimate.has_value());
     if (a.estimate) checkSame(*a.estimate, *b.estimate);
     CHECK(a.successor == b.successor);
+    CHECK(a.view.view.min() == b.view.view.min());
+    CHECK(a.view.view.max() == b.view.view.max());
+    CHECK(a.view.hits.min() == b.view.hits.min());
+    CHECK(a.view.hits.max() == b.view.hits.max());
+    CHECK(a.view.samples == b.view.samples);
+    CHECK(a.view.touched == b.view.touched);
+    REQUIRE(a.end.has_value() == b.end.has_value());
+    if (a.end) checkSame(*a.end, *b.end);
 }
 
 ShRotationCounters sample(Values &v, const ShRotationCounters *) { return {v.next<uint64_t>(), v.next<double>()}; }
@@ -240,11 +253,13 @@ TemporalFrameStats sample(Values &v, const TemporalFrameStats *) {
     s.replaced = v.next<uint64_t>();
     s.alive = v.next<uint64_t>();
     s.expired = v.next<uint64_t>();
+    s.changeEnded = v.next<uint64_t>();
     s.lifespanHistogram = {v.next<uint64_t>(), v.next<uint64_t>(), v.next<uint64_t>()};
     s.neverExpire = v.next<uint64_t>();
     s.secondsEstimate = v.next<double>();
     s.secondsFrame = v.next<double>();
     s.embreeSecondsEstimate = v.next<double>();
+    s.secondsChangeDetection = v.next<double>();
     s.cache = sample(v, (const CacheFrameStats *)nullptr);
     return s;
 }
@@ -253,11 +268,13 @@ void checkSame(const TemporalFrameStats &a, const TemporalFrameStats &b) {
     CHECK(a.replaced == b.replaced);
     CHECK(a.alive == b.alive);
     CHECK(a.expired == b.expired);
+    CHECK(a.changeEnded == b.changeEnded);
     CHECK(a.lifespanHistogram == b.lifespanHistogram);
     CHECK(a.neverExpire == b.neverExpire);
     CHECK(a.secondsEstimate == b.secondsEstimate);
     CHECK(a.secondsFrame == b.secondsFrame);
     CHECK(a.embreeSecondsEstimate == b.embreeSecondsEstimate);
+    CHECK(a.secondsChangeDetection == b.secondsChangeDetection);
     checkSame(a.cache, b.cache);
 }
 
@@ -330,6 +347,7 @@ TEST_CASE("serialization: records, their placement and chains round-trip field b
     Values v;
     Persistent<RadianceRecord> noEstimate = sample(v, (const Persistent<RadianceRecord> *)nullptr);
     noEstimate.estimate.reset();
+    noEstimate.end.reset();
     noEstimate.n = kNever;
     noEstimate.successor = -1;
     checkRoundTrip(noEstimate);

@@ -9,6 +9,7 @@ add_executable(trc_tests
   apps/cli/test_cli.cpp
   apps/render/test_render_options.cpp
   apps/render/test_out_of_memory.cpp
+  apps/render/test_records_file.cpp
   apps/render/test_resume.cpp
   apps/test_compare.cpp
   brdf/test_brdf.cpp
@@ -33,9 +34,13 @@ add_executable(trc_tests
   radiance/temporal/test_serialization.cpp
   radiance/temporal/test_temporal.cpp)
 target_link_libraries(trc_tests PRIVATE trc_app Catch2::Catch2WithMain)
+# Mitsuba 3 reference checks (tools/*.py), run with the project's venv (setup.sh creates it).
+# TRC_PYTHON may point at another venv with the same requirements (tools/requirements.txt).
+set(TRC_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python of the tools venv (Mitsuba 3 tests)")
 target_compile_definitions(trc_tests PRIVATE
   TRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TRC_EXECUTABLE="$<TARGET_FILE:trc>")
+  TRC_EXECUTABLE="$<TARGET_FILE:trc>"
+  TRC_PYTHON="${TRC_PYTHON}")
 add_dependencies(trc_tests trc)
 catch_discover_tests(trc_tests)
 
@@ -50,9 +55,7 @@ add_test(NAME layering_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SO
 add_test(NAME algorithm_references COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/algorithm_refs.py ${PROJECT_SOURCE_DIR})
 add_test(NAME algorithm_references_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/algorithm_refs.py --self-test)
 
-# Mitsuba 3 reference checks (tools/*.py), run with the project's venv (setup.sh creates it).
-# TRC_PYTHON may point at another venv with the same requirements (tools/requirements.txt).
-set(TRC_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python of the tools venv (Mitsuba 3 tests)")
+# The venv tests (TRC_PYTHON above).
 # Registered with or without the venv: without it they report "not run" (skipped), and under CI=true they fail.
 set(TRC_VENV_TEST sh ${CMAKE_CURRENT_SOURCE_DIR}/venv_test.sh ${TRC_PYTHON})
 add_test(NAME mitsuba_scene_orientation

@@ -18,7 +18,18 @@
 // by field, core/util/binary_io.h). Strings are uint64 length + bytes. A file of
 // another format is refused: "PATH: checkpoint format N, this trc reads format
 // 2; render without --resume to start again".
+//
+// The records file of `trc render --records-out FILE` (pass 1 of interpolated
+// temporal caching over a whole sequence, for shading ranges of its frames
+// elsewhere with --records-in): "TRCPASS1", uint32 format (kFormat, the same as
+// the checkpoint's), string version, uint64 scene hash, string settings (JSON;
+// its "frames" are the sequence's), int32 first frame, int32 last frame, uint64
+// FNV-1a hash of the entry, string entry: one records-journal entry
+// (radiance/temporal/journal.h) holding every record of the sequence as pass 1
+// left it and every frame's pass-1 statistics.
 #pragma once
+
+#include "radiance/temporal/journal.h"
 
 #include <nlohmann/json.hpp>
 
@@ -58,6 +69,21 @@ Checkpoint readCheckpoint(const std::string &path);
 
 /// Throws InputError naming everything that differs between the checkpoint's header and this run's.
 void checkSameJob(const std::string &path, const CheckpointHeader &saved, const CheckpointHeader &now);
+
+/// The records file: the job it belongs to, the frames of its sequence and pass 1's state after the last of them.
+struct RecordsFile {
+    CheckpointHeader header;
+    int firstFrame = 0, lastFrame = 0;
+    TemporalState state;
+};
+
+/// Writes the records file atomically.
+void writeRecordsFile(const std::string &path, const RecordsFile &file);
+/// Reads a records file; throws InputError "PATH: ..." when it is not one, has another format, is truncated or
+/// corrupt (its checksum), or holds records that do not fit a scene of `objects` objects.
+RecordsFile readRecordsFile(const std::string &path, size_t objects);
+/// Throws InputError "PATH: records of another job: ..." naming everything that differs.
+void checkRecordsJob(const std::string &path, const CheckpointHeader &saved, const CheckpointHeader &now);
 
 /// The append-only records journal of one render.
 class RecordsJournal {

@@ -166,6 +166,44 @@ static std::string outOfMemory(const RenderJob &job, RenderMode mode) {
     return line;
 }
 
+/// What --dry-run prints: the job as tools/farm plans it. "job": "two-pass" (interpolated temporal caching: pass 1
+/// over the whole sequence, then frames shaded from its records file), "independent" (pt or per-frame caching:
+/// any frame alone) or "sequential" (one-pass temporal modes: each frame needs the one before).
+static nlohmann::json dryRunJson(const Scene &scene, const RenderJob &job, RenderMode mode, const TemporalPlan &temporal, bool cached) {
+    const bool temporalCache = cached && temporal.mode != TemporalMode::Off;
+    const char *kind = !temporalCache ? "independent" : temporal.mode == TemporalMode::Interpolated ? "two-pass" : "sequential";
+    return {{"scene", scene.path},
+            {"scene_hash", hashHex(scene.contentHash)},
+            {"mode", renderModeNames().name(mode)},
+            {"temporal", temporalModeNames().name(temporal.mode)},
+            {"job", kind},
+            {"first_frame", job.firstFrame},
+            {"last_frame", job.lastFrame},
+            {"frames", job.lastFrame - job.firstFrame + 1},
+            {"resolution", {job.render.width, job.render.height}},
+            {"result_settings", job.resultSettings()}};
+}
+
+/// The records file of --records-in, checked against this job before anything is written: the same scene and
+/// settings but for the frames, which are the file's sequence, and --frames within them.
+static std::optional<RecordsFile> recordsInput(const RenderJob &job, const Scene &scene, const CheckpointHeader &header) {
+    if (job.recordsIn.empty()) return std::nullopt;
+    if (job.resume) throw InputError("trc render: --records-in and --resume: a range shaded from a records file has no checkpoint to resume");
+    if (!job.recordsOut.empty()) throw InputError("trc render: --records-in and --records-out: pass 1 writes the records file, pass 2 reads it");
+    RecordsFile file = readRecordsFile(job.recordsIn, scene.objects.size());
+    CheckpointHeader expected = header;
+    expected.settings["frames"] = {file.firstFrame, file.lastFrame};
+    checkRecordsJob(job.recordsIn, file.header, expected);
+    if (job.firstFrame < file.firstFrame || job.lastFrame > file.lastFrame)
+        throw InputError(job.recordsIn + ": holds pass 1 of frames " + std::to_string(file.firstFrame) + ":" + std::to_string(file.lastFrame) +
+                         ", not --frames " + std::to_string(job.firstFrame) + ":" + std::to_string(job.lastFrame));
+    return file;
+}
+
+static TemporalJob temporalJob(const RenderJob &job, const TemporalPlan &temporal, const Effects &effects, int firstFrame, int lastFrame) {
+    return {firstFrame, lastFrame, job.render, job.cache, job.temporal, temporal.mode, temporal.neverExpire, effects.lightsMove(), job.quiet};
+}
+
 int renderCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(renderCommandSpec(), argv);
     if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
@@ -176,6 +214,20 @@ int renderCommand(const std::vector<std::string> &argv) {
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
 
     const CheckpointHeader header{TRC_VERSION, scene.contentHash, job.resultSettings()};
+    std::optional<RecordsFile> recordsIn = recordsInput(job, scene, header);
+    // The sequence: the records file's with --records-in (its frames are shaded from it), else --frames.
+    const int seqFirst = recordsIn ? recordsIn->firstFrame : job.firstFrame, seqLast = recordsIn ? recordsIn->lastFrame : job.lastFrame;
+    const bool cached = isCacheMode(mode);
+    const TemporalPlan temporal = cached ? planTemporal(job.temporal.mode, effects.lightingChanges(), seqLast - seqFirst + 1) : TemporalPlan{TemporalMode::Off, false, "pt"};
+    const bool temporalCache = cached && temporal.mode != TemporalMode::Off;
+    if (job.dryRun) {
+        std::cout << dryRunJson(scene, job, mode, temporal, cached).dump(2) << "\n";
+        return 0;
+    }
+    if (!job.recordsOut.empty() && !(temporalCache && temporal.mode == TemporalMode::Interpolated))
+        throw InputError("trc render: --records-out: the job is not temporal two-pass (mode " + std::string(renderModeNames().name(mode)) + ", temporal " +
+                         temporalModeNames().name(temporal.mode) + "): it has no pass 1 to write");
+    if (!job.recordsOut.empty() && job.resume) throw InputError("trc render: --records-out and --resume: pass 1 alone has no checkpoint to resume");
     const std::optional<Checkpoint> saved = resumePoint(job, header);
     if (saved && saved->complete) {
         if (!job.quiet) std::cout << "trc render: nothing to resume: every frame in " << job.outDir << " is rendered\n";
@@ -188,10 +240,24 @@ int renderCommand(const std::vector<std::string> &argv) {
     const ShadingPlan plan = cached ? shadingPlanFor(mode, scene, job.cache) : ShadingPlan();
     const double planSeconds = tPlan.seconds();
     const int count = job.lastFrame - job.firstFrame + 1;
-    const TemporalPlan temporal = cached ? planTemporal(job.temporal.mode, effects.lightingChanges(), count) : TemporalPlan{TemporalMode::Off, false, "pt"};
-    const bool temporalCache = cached && temporal.mode != TemporalMode::Off;
+    if (!job.recordsOut.empty()) {
+        const Timer tPass;
+        RecordsFile file{header, job.firstFrame, job.lastFrame, TemporalState()};
+        TemporalJob tj = temporalJob(job, temporal, effects, job.firstFrame, job.lastFrame);
+        tj.shadeLast = job.firstFrame - 1; // pass 1 only
+        renderTemporalSequence(accel, plan, tj, [](int, const FrameResult &, const TemporalFrameStats &, const std::vector<RecordLife> &) {}, &file.state);
+        writeRecordsFile(job.recordsOut, file);
+        if (!job.quiet)
+            std::cout << "trc: pass 1 of " << count << " frame(s) of " << scene.path << " in " << tPass.seconds() << " s -> " << job.recordsOut << " ("
+                      << std::filesystem::file_size(job.recordsOut) << " bytes)\n";
+        return 0;
+    }
     const std::string ckptPath = checkpointPath(job.outDir);
-    TemporalState state = saved && temporalCache ? restoredState(*saved, job.outDir, scene.objects.size()) : TemporalState();
+    TemporalState state = recordsIn ? std::move(recordsIn->state) : saved && temporalCache ? restoredState(*saved, job.outDir, scene.objects.size()) : TemporalState();
+    if (recordsIn) {
+        state.recordsNext = seqLast + 1; // pass 1 is done
+        state.shadeNext = job.firstFrame;
+    }
     const bool dirExisted = std::filesystem::is_directory(job.outDir);
     makeOutputDir(job.outDir); // only now: bad input leaves nothing behind
     std::vector<std::string> written; // the files this run made, removed if it runs out of memory
@@ -202,11 +268,13 @@ int renderCommand(const std::vector<std::string> &argv) {
         checkpoint.generation = saved ? saved->generation : hashString(std::to_string(::getpid()) + ":" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
         if (!saved) std::filesystem::remove(ckptPath); // a new render: an old checkpoint must not be taken for its own
         std::optional<RecordsJournal> journal;
-        if (temporalCache && saved) journal.emplace(recordsJournalPath(job.outDir), checkpoint.generation, saved->recordsLength);
-        else if (temporalCache) journal.emplace(recordsJournalPath(job.outDir), checkpoint.generation);
+        const bool journaled = temporalCache && !recordsIn; // pass 2 from a records file changes no records
+        if (journaled && saved) journal.emplace(recordsJournalPath(job.outDir), checkpoint.generation, saved->recordsLength);
+        else if (journaled) journal.emplace(recordsJournalPath(job.outDir), checkpoint.generation);
 
         nlohmann::json stats = {{"trc_version", TRC_VERSION},
                                 {"scene", scene.path},
+                                {"scene_hash", hashHex(scene.contentHash)},
                                 {"settings", job.toJson(threads.count())},
                                 {"mode", renderModeNames().name(mode)},
                                 {"effects", effects.toJson()},
@@ -257,7 +325,8 @@ int renderCommand(const std::vector<std::string> &argv) {
             writeTextAtomically((std::filesystem::path(job.outDir) / "stats.json").string(), stats.dump(2) + "\n");
         };
         if (temporalCache) {
-            TemporalJob tj{job.firstFrame, job.lastFrame, job.render, job.cache, job.temporal, temporal.mode, temporal.neverExpire, effects.lightsMove(), job.quiet};
+            TemporalJob tj = temporalJob(job, temporal, effects, seqFirst, seqLast);
+            tj.shadeLast = job.lastFrame;
             auto sink = [&](int f, const FrameResult &result, const TemporalFrameStats &ts, const std::vector<RecordLife> &lives) {
                 const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, job.temporal.maxLifespan);
                 writeFrame(f, result, ts.secondsFrame, temporalFrameJson(ts), &debug);

@@ -165,6 +165,18 @@ std::vector<RenderOption> makeRenderOptions() {
          "continue the interrupted render in OUT from its last completed frame (OUT/checkpoint.trc, written after every frame); the same settings are "
          "required, and the result is the same as an uninterrupted run's",
          kCommandLine, nullptr, kRun, flag([](auto &j) -> auto & { return j.resume; })},
+        {"records-out", "FILE",
+         "temporal two-pass (interpolated): run pass 1 only over --frames (record placement, lifespans, chains) and write its records file "
+         "(versioned, atomically) for --records-in; no frame is shaded",
+         kCommandLine, nullptr, kRun, text([](auto &j) -> auto & { return j.recordsOut; })},
+        {"records-in", "FILE",
+         "temporal two-pass (interpolated): shade --frames (within the file's) from the records file of --records-out, bit-identical to a whole "
+         "run; a file of another scene or settings is refused",
+         kCommandLine, nullptr, kRun, text([](auto &j) -> auto & { return j.recordsIn; })},
+        {"dry-run", "",
+         "print what the job is as JSON on stdout (frames, resolved mode, whether it is temporal two-pass, independent frames or one sequential "
+         "run, scene hash, settings) and render nothing",
+         kCommandLine, nullptr, kRun, flag([](auto &j) -> auto & { return j.dryRun; })},
         {"quiet", "", "no progress on stderr", kCommandLine, "quiet", kRun, flag([](auto &j) -> auto & { return j.quiet; })},
     };
 }

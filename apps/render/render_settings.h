@@ -27,6 +27,9 @@ struct RenderJob {
     float exposure = 0.0f;    ///< PNG preview exposure in stops
     bool quiet = false;
     bool resume = false;      ///< continue OUT/checkpoint.trc
+    std::string recordsOut;   ///< interpolated temporal: run pass 1 only and write its records file here
+    std::string recordsIn;    ///< interpolated temporal: shade --frames from this records file (pass 2 only)
+    bool dryRun = false;      ///< print what the job is (JSON) and render nothing
 
     /// stats.json's "settings": every option the table gives a key there, with the threads the job runs on.
     nlohmann::json toJson(int effectiveThreads) const;

@@ -100,7 +100,7 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
     }
     records.done();
     if (!twoPass) return;
-    for (int t = std::max(job.firstFrame, state.shadeNext); t <= job.lastFrame; ++t) {
+    for (int t = std::max(job.firstFrame, state.shadeNext); t <= std::min(job.lastFrame, job.shadeLast); ++t) {
         TemporalFrameStats stats = state.passOne[size_t(t - job.firstFrame)];
         const Timer t1;
         accel.setFrame(float(t));

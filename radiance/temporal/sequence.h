@@ -20,6 +20,7 @@
 #include "radiance/temporal/temporal.h"
 
 #include <functional>
+#include <limits>
 
 namespace trc {
 
@@ -32,6 +33,9 @@ struct TemporalJob {
     bool neverExpire = false; ///< lighting never changes: records live for the whole sequence (auto)
     bool lightsMove = false;  ///< reprojected hits are re-shaded at t + 1 (shadow rays only)
     bool quiet = false;
+    /// Interpolated: pass 2 shades no frame after this one; below firstFrame: pass 1 only (trc render
+    /// --records-out). Shading a range A:B of the sequence: a state whose pass 1 is done, shadeNext A, shadeLast B.
+    int shadeLast = std::numeric_limits<int>::max();
 };
 
 using TemporalFrameSink = std::function<void(int frame, const FrameResult &, const TemporalFrameStats &, const std::vector<RecordLife> &)>;

@@ -20,6 +20,8 @@
 
 using namespace trc;
 using test::runTrc;
+using test::frameExr;
+using test::samePixels;
 using test::slurp;
 
 namespace {
@@ -60,19 +62,6 @@ template <class Pred> bool interruptWhen(pid_t pid, const std::string &out, int 
         }
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
-}
-
-bool samePixels(const std::string &a, const std::string &b) {
-    const Image x = readExr(a), y = readExr(b);
-    return x.width == y.width && x.height == y.height && std::equal(x.pixels.begin(), x.pixels.end(), y.pixels.begin(), [](const Color3f &p, const Color3f &q) {
-               return (p == q).all();
-           });
-}
-
-std::string frameExr(const std::string &dir, int f) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/frame_%04d.exr", f);
-    return dir + name;
 }
 
 /// A checkpoint of format 1 (trc before the format had its version in the records journal too) of a render that

@@ -152,7 +152,7 @@ TEST_CASE("trc diff of directories: missing frames, sizes and --heatmap are one-
 // Hidden from discovery ([.venv]): tests/CMakeLists.txt runs it through tests/venv_test.sh, which reports it
 // as not run without the venv (and fails under CI=true).
 TEST_CASE("tools/flicker.py agrees with trc diff", "[flicker][.venv]") {
-    const std::string python = test::sourcePath(".venv/bin/python");
+    const std::string python = TRC_PYTHON; // tests/CMakeLists.txt: the tools venv, as for the other venv tests
     REQUIRE(std::filesystem::exists(python));
     test::TempDir dir;
     std::vector<Image> test = ramp(4, 0.1);

@@ -67,5 +67,12 @@ add_test(NAME mitsuba_reference_quick
 # The Catch2 cases that run tools/ in the venv are hidden from discovery ([.venv]) and run here.
 add_test(NAME flicker_tool_agrees_with_trc_diff
   COMMAND ${TRC_VENV_TEST} $<TARGET_FILE:trc_tests> "tools/flicker.py agrees with trc diff")
+# tools/farm on a Dask cluster of real processes on 127.0.0.1 (tools/test_farm.py): one case a test, one at a time.
+foreach(case same-pixels kill-worker kill-client bad-input)
+  add_test(NAME farm_${case}
+    COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_farm.py --case ${case}
+            --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/farm-tests)
+  set_tests_properties(farm_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RESOURCE_LOCK dask_farm)
+endforeach()
 set_tests_properties(mitsuba_scene_orientation mitsuba_reference_quick flicker_tool_agrees_with_trc_diff PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(mitsuba_scene_orientation mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

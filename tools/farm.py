@@ -51,12 +51,12 @@ def first_line(text):
 
 # ---- what a task runs on a worker (module-level: the workers unpickle them) -------------------------------------
 
-def run_pass1(trc, scene, options, first, last):
-    """Pass 1 over frames first..last: the records file's bytes and how long it took."""
+def run_pass1(trc, scene, options, first, last, threads):
+    """Pass 1 over frames first..last on `threads` threads (0: all cores): the records file's bytes and how long it took."""
     with tempfile.TemporaryDirectory(prefix="trc-farm-") as d:
         path = os.path.join(d, "records.trc")
         t0 = time.monotonic()
-        rc, _, err = trc_render(trc, scene, options, ["--frames", f"{first}:{last}", "--threads", "1", "--quiet", "--records-out", path], cwd=d)
+        rc, _, err = trc_render(trc, scene, options, ["--frames", f"{first}:{last}", "--threads", str(threads), "--quiet", "--records-out", path], cwd=d)
         if rc != 0:
             raise RuntimeError(f"pass 1: trc render exited {rc}: {first_line(err)}")
         with open(path, "rb") as f:
@@ -271,7 +271,7 @@ def run_job(args, client, trc, scene, options, job, out, old, kept, records_path
             progress.say(f"pass 1: the records file of the interrupted run ({len(data)} bytes)")
         else:
             progress.say(f"pass 1 over frames {first}:{last} on one worker")
-            p1 = client.submit(run_pass1, trc, scene, seq, first, last, retries=args.retries, pure=False).result()
+            p1 = client.submit(run_pass1, trc, scene, seq, first, last, args.pass1_threads, retries=args.retries, pure=False).result()
             data = p1["bytes"]
             farm["seconds_pass1"] = p1["seconds"]
             write_atomically(records_path, data)
@@ -329,6 +329,8 @@ def main(argv):
     p.add_argument("--resume", action="store_true", help="keep the frames of OUT/ that stats.json vouches for; render only the missing ones")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--frames-per-task", type=int, default=0, help="frames of one task (default: about two tasks per worker)")
+    p.add_argument("--pass1-threads", type=int, default=0,
+                   help="threads of pass 1, which runs alone on one worker while the others wait (default 0: all the worker machine's cores)")
     p.add_argument("--retries", type=int, default=3, help="times a task is retried when it fails or its worker dies (default 3)")
     p.add_argument("--connect-timeout", type=float, default=5.0, help="seconds to reach --scheduler (default 5)")
     p.add_argument("--trc", default=DEFAULT_TRC, help="the trc executable, at this path on every worker (default build/release/trc)")
@@ -337,8 +339,8 @@ def main(argv):
         for o in options:
             if o.split("=")[0] in OWN_OPTIONS:
                 raise InputError(f"{o.split('=')[0]}: set by tools/farm itself (farm options: tools/farm render --help)")
-        if args.workers < 1 or args.frames_per_task < 0 or args.retries < 0:
-            raise InputError("--workers must be >= 1, --frames-per-task and --retries >= 0")
+        if args.workers < 1 or args.frames_per_task < 0 or args.retries < 0 or args.pass1_threads < 0:
+            raise InputError("--workers must be >= 1, --frames-per-task, --retries and --pass1-threads >= 0")
         if args.scheduler and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
             raise InputError(f"--scheduler {args.scheduler}: expected tcp://HOST:PORT")
         return render(args, options)

@@ -317,9 +317,9 @@ def write_stats(out, base, entries, first, last, farm, seconds):
 
 
 def main(argv):
-    parser = Parser(prog="tools/farm", description=__doc__.split("\n\n")[0])
+    parser = Parser(prog="tools/farm", description=__doc__.split("\n\n")[0], allow_abbrev=False)
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("render", help="render SCENE.json's frames on a Dask cluster")
+    p = sub.add_parser("render", help="render SCENE.json's frames on a Dask cluster", allow_abbrev=False)
     p.error = parser.error
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("--out", required=True, help="output folder (frames, stats.json)")
@@ -334,7 +334,7 @@ def main(argv):
     p.add_argument("--retries", type=int, default=3, help="times a task is retried when it fails or its worker dies (default 3)")
     p.add_argument("--connect-timeout", type=float, default=5.0, help="seconds to reach --scheduler (default 5)")
     p.add_argument("--trc", default=DEFAULT_TRC, help="the trc executable, at this path on every worker (default build/release/trc)")
-    args, options = p.parse_known_args(argv)
+    args, options = parser.parse_known_args(argv)
     try:
         for o in options:
             if o.split("=")[0] in OWN_OPTIONS:

@@ -211,7 +211,7 @@ def case_bad_input(trc, tmp):
     cases = [
         ("an unreachable scheduler", [SCENE, *SMALL, *PT, "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "2"], "--scheduler tcp://127.0.0.1:9: cannot connect"),
         ("a scene that does not parse", [broken, *SMALL, *PT, "--workers", "2"], "broken.json"),
-        ("a bad trc option", [SCENE, *SMALL, *PT, "--spp", "zero", "--workers", "2"], "--spp"),
+        ("a bad trc option", [SCENE, *SMALL, *PT, "--bounces", "zero", "--workers", "2"], "--bounces"),
         ("a farm option given to trc", [SCENE, *SMALL, *PT, "--threads", "4"], "--threads: set by tools/farm itself"),
     ]
     for what, args, expect in cases:

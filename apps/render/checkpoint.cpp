@@ -49,8 +49,6 @@ std::string fileBytes(const std::string &path, const std::string &what = "checkp
     return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
 }
 
-std::string checkpointPath(const std::string &outDir) { return (std::filesystem::path(outDir) / "checkpoint.trc").string(); }
-std::string recordsJournalPath(const std::string &outDir) { return (std::filesystem::path(outDir) / "checkpoint-records.trc").string(); }
 
 void writeJobHeader(BinaryWriter &w, const CheckpointHeader &h) {
     w.put(h.trcVersion);
@@ -85,6 +83,9 @@ std::string jobDifferences(const CheckpointHeader &saved, const CheckpointHeader
 }
 
 } // namespace
+
+std::string checkpointPath(const std::string &outDir) { return (std::filesystem::path(outDir) / "checkpoint.trc").string(); }
+std::string recordsJournalPath(const std::string &outDir) { return (std::filesystem::path(outDir) / "checkpoint-records.trc").string(); }
 
 void writeCheckpoint(const std::string &path, const Checkpoint &c) {
     BinaryWriter w;

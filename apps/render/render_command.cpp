@@ -236,7 +236,6 @@ int renderCommand(const std::vector<std::string> &argv) {
     const RenderThreads threads(job.threads);
     Accel accel(scene);
     const Timer tPlan;
-    const bool cached = isCacheMode(mode);
     const ShadingPlan plan = cached ? shadingPlanFor(mode, scene, job.cache) : ShadingPlan();
     const double planSeconds = tPlan.seconds();
     const int count = job.lastFrame - job.firstFrame + 1;

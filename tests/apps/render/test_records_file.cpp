@@ -20,9 +20,9 @@ namespace {
 
 constexpr int kFrames = 6;
 
+/// The job but for its frames (--frames: the sequence of pass 1, the range of pass 2).
 std::string jobArgs(const std::string &mode) {
-    return test::sourcePath("scenes/glossy-spheres.json") + " --resolution 24x16 --spp 2 --frames 0:" + std::to_string(kFrames - 1) +
-           " --hemisphere 6 --quiet --temporal interpolated --mode " + mode;
+    return test::sourcePath("scenes/glossy-spheres.json") + " --resolution 24x16 --spp 2 --hemisphere 6 --quiet --temporal interpolated --mode " + mode;
 }
 
 struct Range {
@@ -35,9 +35,9 @@ TEST_CASE("records file: frames shaded from it equal a whole run's, bit for bit"
     const std::string mode = GENERATE(std::string("radiance"), std::string("diffuse"));
     INFO("--mode " << mode);
     test::TempDir dir;
-    const std::string args = jobArgs(mode), whole = dir.file("whole"), records = dir.file("pass1.trc");
-    REQUIRE(runTrc(dir, "render " + args + " --out " + whole).status == 0);
-    const test::Run pass1 = runTrc(dir, "render " + args + " --records-out " + records);
+    const std::string args = jobArgs(mode), sequence = " --frames 0:" + std::to_string(kFrames - 1), whole = dir.file("whole"), records = dir.file("pass1.trc");
+    REQUIRE(runTrc(dir, "render " + args + sequence + " --out " + whole).status == 0);
+    const test::Run pass1 = runTrc(dir, "render " + args + sequence + " --records-out " + records);
     REQUIRE(pass1.status == 0);
     CHECK(std::filesystem::file_size(records) > 0);
 

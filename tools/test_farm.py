@@ -99,6 +99,7 @@ class Cluster:
 
         self.client = Client(self.address, timeout=30)
         self.client.wait_for_workers(workers, timeout=60)
+        self.pids = self.client.run(os.getpid)  # worker address -> its process id
 
     def close(self):
         self.client.close()
@@ -143,9 +144,8 @@ def case_kill_worker(trc, tmp):
             busy = {w: keys for w, keys in cluster.client.processing().items() if any("trc-frames-" in str(k) for k in keys)}
             if busy and os.path.exists(os.path.join(out, frame(0))):  # a range in flight, some frames written: the middle
                 address = sorted(busy)[0]
-                info = cluster.client.scheduler_info()["workers"][address]
                 for p in cluster.workers:
-                    if p.pid == info.get("pid"):
+                    if p.pid == cluster.pids[address]:
                         p.send_signal(signal.SIGKILL)
                         killed = (address, sorted(busy[address]))
             time.sleep(0.01)
@@ -198,8 +198,8 @@ def case_kill_client(trc, tmp):
         check(sorted(again) == [f for f in FRAMES if f not in written], f"--resume rendered {again}; missing were {[f for f in FRAMES if f not in written]}")
         check(not os.path.exists(os.path.join(out, "records-pass1.trc")), "the records file is left behind")
         # Another job's frames are not kept: --resume with other settings is refused, nothing changed.
-        r = farm(out, [*options, "--spp", "2"], "--scheduler", cluster.address, "--trc", trc, "--resume")
-        check(r.returncode == 2 and r.stderr.count("\n") == 1 and "--spp was 1, now 2" in r.stderr, f"--resume of another job: {r.returncode} {r.stderr!r}")
+        r = farm(out, [*options, "--seed", "3"], "--scheduler", cluster.address, "--trc", trc, "--resume")
+        check(r.returncode == 2 and r.stderr.count("\n") == 1 and "--seed was 0, now 3" in r.stderr, f"--resume of another job: {r.returncode} {r.stderr!r}")
     finally:
         cluster.close()
 

@@ -131,13 +131,19 @@ def case_same_pixels(trc, tmp):
     same_frames(ref, out, "LocalCluster")
 
 
-def case_kill_worker(trc, tmp):
+def start_to_interrupt(trc, tmp):
+    """The reference render, a cluster, and tools/farm started on it in the background (one frame a task)."""
     options = SMALL + RADIANCE
     ref, out = os.path.join(tmp, "ref"), os.path.join(tmp, "farm")
     trc_single(trc, ref, options)
     cluster = Cluster(tmp)
+    run = farm(out, options, "--scheduler", cluster.address, "--frames-per-task", "1", "--trc", trc, background=True)
+    return options, ref, out, cluster, run
+
+
+def case_kill_worker(trc, tmp):
+    options, ref, out, cluster, run = start_to_interrupt(trc, tmp)
     try:
-        run = farm(out, options, "--scheduler", cluster.address, "--frames-per-task", "1", "--trc", trc, background=True)
         killed = None
         deadline = time.monotonic() + 120
         while killed is None and run.poll() is None and time.monotonic() < deadline:
@@ -163,12 +169,8 @@ def case_kill_worker(trc, tmp):
 
 
 def case_kill_client(trc, tmp):
-    options = SMALL + RADIANCE
-    ref, out = os.path.join(tmp, "ref"), os.path.join(tmp, "farm")
-    trc_single(trc, ref, options)
-    cluster = Cluster(tmp)
+    options, ref, out, cluster, run = start_to_interrupt(trc, tmp)
     try:
-        run = farm(out, options, "--scheduler", cluster.address, "--frames-per-task", "1", "--trc", trc, background=True)
         stats_path, written = os.path.join(out, "stats.json"), []
         deadline = time.monotonic() + 120
         while run.poll() is None and time.monotonic() < deadline:

@@ -107,8 +107,8 @@ TEST_CASE("records file: a truncated, corrupt or other job's file is refused, no
         expect = "not a trc records file";
     }
     SECTION("other settings") {
-        options += " --spp 3";
-        expect = "records of another job: --spp was 2, now 3";
+        options += " --seed 3";
+        expect = "records of another job: --seed was 0, now 3";
     }
     SECTION("another scene") {
         options.replace(options.find("glossy-spheres"), 14, "moving-light");

@@ -58,11 +58,17 @@ def measure(size, frames, spp, out):
 
 
 def fit(ms):
-    """The model's constants, averaged over the sizes."""
+    """The model's constants. Pass 2 of the 1-worker farm is tasks * c + frames * a2 * pixels * spp: a least-squares
+    line through the sizes gives a2 (slope) and c (intercept); a frame's "seconds" in stats.json cannot, since it
+    carries its share of pass 1. a1 and b are averaged over the sizes."""
     n = len(ms)
     a1 = sum(m["pass1_2_threads"] / (m["frames"] * m["pixels"]) for m in ms) / n
-    a2 = sum(m["farm_1"]["frame_seconds"] / (m["frames"] * m["pixels"] * m["spp"]) for m in ms) / n
-    c = sum(max(0.0, m["farm_1"]["pass2"] - m["farm_1"]["frame_seconds"]) / m["farm_1"]["tasks"] for m in ms) / n
+    xs = [m["frames"] * m["pixels"] * m["spp"] for m in ms]
+    ys = [m["farm_1"]["pass2"] for m in ms]
+    tasks = sum(m["farm_1"]["tasks"] for m in ms) / n
+    mx, my = sum(xs) / n, sum(ys) / n
+    a2 = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / max(1e-30, sum((x - mx) ** 2 for x in xs))
+    c = max(0.0, (my - a2 * mx) / tasks)
     b = sum(m["records_bytes"] / (m["frames"] * m["pixels"]) for m in ms) / n
     return {"a1_s_per_pixel_frame": a1, "a2_s_per_pixel_sample_frame": a2, "c_s_per_task": c, "b_bytes_per_pixel_frame": b}
 
@@ -87,12 +93,18 @@ def main():
     p.add_argument("--spp", type=int, default=2)
     p.add_argument("--sizes", default="256,512")
     p.add_argument("--out", default=os.path.join(ROOT, "out", "farm-bench"))
+    p.add_argument("--refit", metavar="BENCH.json", help="fit and print the measurements of an earlier run instead of measuring")
     args = p.parse_args()
-    ms = [measure(int(s), args.frames, args.spp, args.out) for s in args.sizes.split(",")]
+    if args.refit:
+        earlier = json.load(open(args.refit))
+        ms, date = earlier["measured"], earlier["date"]
+    else:
+        ms = [measure(int(s), args.frames, args.spp, args.out) for s in args.sizes.split(",")]
+        date = subprocess.run(["date", "-u"], capture_output=True, text=True).stdout.strip()
     model = fit(ms)
     projections = [project(model, n, spp=args.spp) for n in (1, 10, 100)]
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
-    result = {"date": subprocess.run(["date", "-u"], capture_output=True, text=True).stdout.strip(), "cpu": cpu, "cores": os.cpu_count(),
+    result = {"date": date, "cpu": cpu, "cores": os.cpu_count(),
               "measured": ms, "model": model, "bandwidth_bytes_per_s": BANDWIDTH, "projections": projections}
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "bench.json"), "w") as f:

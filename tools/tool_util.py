@@ -5,6 +5,9 @@ import os
 import sys
 
 
+TRC_LUMINANCE = (0.212671, 0.715160, 0.072169)  # trc's luminance weights (core/util/math.h)
+
+
 class InputError(Exception):
     """Bad input: the tool prints one error line naming the file or option and exits with status 2."""
 

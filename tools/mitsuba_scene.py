@@ -27,7 +27,8 @@ The mapping (see tools/README.md):
               (a single diffuse or roughconductor when one part is zero)
   emitter  -> area emitter with a black BSDF (trc emitters reflect nothing); Mitsuba
               emits on the side of the shape normal, as trc does
-  phong    -> refused (Mitsuba 3 has no Phong): one error line, exit status 2
+  phong    -> twosided trcphong(diffuse, specular, exponent): trc's modified Phong as a
+              Python BSDF plugin (tools/mitsuba_phong.py; Mitsuba 3 has no Phong)
   spheres  -> analytic sphere (world centre and radius); quads and OBJ meshes ->
               world-space triangle meshes (PLY) with trc's fan triangulation, trc's
               zero-area skipping, OBJ normals or trc's area-weighted smooth normals
@@ -47,6 +48,9 @@ import tempfile
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import mitsuba_phong  # noqa: E402
 
 PROG = "mitsuba_scene.py"
 DEFAULT_VARIANT = "llvm_ad_rgb"
@@ -79,13 +83,10 @@ def scene_defaults(scene):
 
 
 def check_supported(scene, path):
-    """Refuse what has no exact Mitsuba 3 twin (Phong, MTL-material meshes)."""
+    """Refuse what has no exact Mitsuba 3 twin (MTL-material meshes, unknown types)."""
     for name, mat in scene.get("materials", {}).items():
         kind = mat.get("type")
-        if kind == "phong":
-            raise InputError(f"{path}: materials.{name}: phong has no Mitsuba 3 counterpart; "
-                             "scenes with Phong materials cannot be converted")
-        if kind not in ("diffuse", "ggx", "emitter"):
+        if kind not in ("diffuse", "ggx", "phong", "emitter"):
             raise InputError(f"{path}: materials.{name}.type: unknown material type {kind!r}")
     for i, obj in enumerate(scene.get("objects", [])):
         if "material" not in obj:
@@ -310,6 +311,11 @@ def material_bsdf(mat):
         return diffuse_bsdf([0.0, 0.0, 0.0])
     if kind == "diffuse":
         return {"type": "twosided", "bsdf": diffuse_bsdf(mat.get("albedo", [0.5] * 3))}
+    if kind == "phong":  # trc's defaults (brdf/material_table.cpp)
+        return {"type": "twosided", "bsdf": {"type": mitsuba_phong.NAME,
+                                             "diffuse": [float(x) for x in mat.get("diffuse", [0.5] * 3)],
+                                             "specular": [float(x) for x in mat.get("specular", [0.2] * 3)],
+                                             "exponent": float(mat.get("exponent", 30.0))}}
     d = np.asarray(mat.get("diffuse", [0.0] * 3), np.float64)
     s = np.asarray(mat.get("specular", [1.0] * 3), np.float64)
     alpha = mat.get("alpha", 0.1)
@@ -440,6 +446,7 @@ def _mitsuba(variant):
     if variant not in mi.variants():
         raise InputError(f"--variant: unknown Mitsuba variant {variant!r} (available: {', '.join(mi.variants())})")
     mi.set_variant(variant)
+    mitsuba_phong.register()
     return mi
 
 

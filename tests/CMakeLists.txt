@@ -58,11 +58,15 @@ set(TRC_VENV_TEST sh ${CMAKE_CURRENT_SOURCE_DIR}/venv_test.sh ${TRC_PYTHON})
 add_test(NAME mitsuba_scene_orientation
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_mitsuba_scene.py
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/mitsuba-orientation)
+# The trcphong plugin (tools/mitsuba_phong.py) against trc's modified Phong: eval, albedo, sampler, renders.
+add_test(NAME mitsuba_phong_plugin
+  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_mitsuba_phong.py)
 add_test(NAME mitsuba_reference_quick
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/validate_reference.py --quick
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/mitsuba-quick)
 # The Catch2 cases that run tools/ in the venv are hidden from discovery ([.venv]) and run here.
 add_test(NAME flicker_tool_agrees_with_trc_diff
   COMMAND ${TRC_VENV_TEST} $<TARGET_FILE:trc_tests> "tools/flicker.py agrees with trc diff")
-set_tests_properties(mitsuba_scene_orientation mitsuba_reference_quick flicker_tool_agrees_with_trc_diff PROPERTIES SKIP_RETURN_CODE 77)
-set_tests_properties(mitsuba_scene_orientation mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
+  PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -24,9 +24,10 @@ seed; delete --cache-dir after changing trc's pt), then a grid of runs over the 
           (the sweep of trc's default policy has the default run as its centre);
           hemisphere 8,16 [8]. The SH sweeps only where the scene has glossy materials. A value
           equal to the default is not re-run: the default run is the sweep's centre.
-  mitsuba Mitsuba 3 pt (tools/mitsuba_scene.py, llvm_ad_rgb) at spp 1,2,4,...,64 [1,4,16], only
-          for scenes without Phong materials (Mitsuba has no Phong), plus a Mitsuba reference
-          at --ref-spp (seed 77, cached) that every run of the scene is also compared with.
+  mitsuba Mitsuba 3 pt (tools/mitsuba_scene.py, llvm_ad_rgb; Phong through the trcphong plugin,
+          tools/mitsuba_phong.py) at spp 1,2,4,...,64 [1,4,16] on every scene the converter takes
+          (every shipped scene), plus a Mitsuba reference at --ref-spp (seed 77, cached) that every
+          run of the scene is also compared with (column relmse_vs_mitsuba).
 
 Runs are sequential, with trc's default threads (all cores); a failed run stops the study.
 Per run (one results.csv row): seconds = trc's stats.json total_seconds + seconds_shading_plan
@@ -268,12 +269,9 @@ class Scene:
         w, h = self.info["resolution"]
         self.resolution = args.resolution or (grid["width"], max(1, int(round(grid["width"] * h / w))))
         self.render_block = self.json.get("render", {}) if isinstance(self.json.get("render"), dict) else {}
-        self.phong = sorted(n for n, m in self.json.get("materials", {}).items() if m.get("type") == "phong")
         self.mitsuba_reason = None
         if args.no_mitsuba:
             self.mitsuba_reason = "--no-mitsuba"
-        elif self.phong:
-            self.mitsuba_reason = "Phong material(s) " + ", ".join(self.phong) + ": Mitsuba 3 has no Phong"
         else:
             try:
                 ms.check_supported(self.json, path)

@@ -22,7 +22,10 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
                   visible in both; its clockwise twin beside it: black in both.
   keys        eval_transform / eval_camera against hand-computed values (slerp,
               nearest key holds).
-  errors      Phong scene, missing scene and bad option: exit status 2, one line.
+  errors      unknown material type, missing scene and bad option: exit status 2, one
+              line, nothing written.
+  phong       the converter maps phong to twosided trcphong with trc's defaults (the
+              plugin itself: tools/test_mitsuba_phong.py).
 
 Exit status: 0 all checks pass, 1 otherwise.
 """
@@ -193,12 +196,21 @@ def run_tool(*args):
 
 
 def check_errors(out):
-    phong = os.path.join(ROOT, "scenes", "flythrough.json")
-    p = run_tool(phong, "--out", os.path.join(out, "x.exr"))
+    with open(os.path.join(ROOT, "scenes", "cornell-box.json")) as f:
+        scene = json.load(f)
+    scene["materials"]["red"] = {"type": "velvet"}
+    bad = os.path.join(out, "unknown-material.json")
+    with open(bad, "w") as f:
+        json.dump(scene, f)
+    p = run_tool(bad, "--out", os.path.join(out, "x.exr"))
     lines = p.stderr.strip().splitlines()
-    check(p.returncode == 2 and len(lines) == 1 and phong in lines[0] and "materials.floor" in lines[0]
-          and "phong" in lines[0], f"errors: Phong refused, exit 2, one line ({p.stderr.strip()!r})")
+    check(p.returncode == 2 and len(lines) == 1 and bad in lines[0] and "materials.red" in lines[0]
+          and "velvet" in lines[0], f"errors: unknown material type refused, exit 2, one line ({p.stderr.strip()!r})")
     check(not os.path.exists(os.path.join(out, "x.exr")), "errors: nothing written for a refused scene")
+    phong = ms.material_bsdf({"type": "phong", "specular": [0.1, 0.2, 0.3]})
+    check(phong == {"type": "twosided", "bsdf": {"type": "trcphong", "diffuse": [0.5, 0.5, 0.5],
+                                                 "specular": [0.1, 0.2, 0.3], "exponent": 30.0}},
+          f"phong: twosided trcphong with trc's defaults ({phong})")
     p = run_tool(os.path.join(out, "missing.json"))
     check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, f"errors: missing scene ({p.stderr.strip()!r})")
     p = run_tool(os.path.join(ROOT, "scenes", "cornell-box.json"), "--spp", "x")

@@ -13,9 +13,10 @@ the compared image and their difference measures the noise.
 Options and defaults:
   --quick           64x64, 128 spp, noise-aware block tolerance (see below); this is
                     the ctest test (default: off = full run, 128x128, 1024 spp)
-  --scenes LIST     comma-separated scene files (default: every scenes/*.json without
-                    Phong, plus tests/scenes/*.json, Phong-free variants that add
-                    point lights, moving emitters and diffuse+GGX blends)
+  --scenes LIST     comma-separated scene files (default: every scenes/*.json, Phong through
+                    the trcphong plugin (tools/mitsuba_phong.py), plus tests/scenes/*.json:
+                    GGX variants of the glossy scenes that add point lights, moving emitters
+                    and diffuse+GGX blends, and a Phong-only box)
   --frames LIST     comma-separated frames for every scene (default: 0 for a static
                     scene; first, middle and last for an animated one; --quick: first
                     and last)
@@ -224,16 +225,9 @@ def write_atomic(path, text):
 # ---------------------------------------------------------------- command line
 
 def default_scenes():
-    """Shipped scenes without Phong, then the Phong-free validation variants."""
-    found = []
-    for path in sorted(glob.glob(os.path.join(ROOT, "scenes", "*.json"))) + \
-            sorted(glob.glob(os.path.join(ROOT, "tests", "scenes", "*.json"))):
-        try:
-            ms.check_supported(ms.load_scene(path), path)
-        except ms.InputError:
-            continue
-        found.append(path)
-    return found
+    """Every shipped scene, then the validation scenes (check_args refuses any the converter cannot take)."""
+    return sorted(glob.glob(os.path.join(ROOT, "scenes", "*.json"))) + \
+        sorted(glob.glob(os.path.join(ROOT, "tests", "scenes", "*.json")))
 
 
 def scene_frames(scene_path, frames, quick):
@@ -262,7 +256,7 @@ def build_parser():
     p = ms._Parser(prog=PROG, description="Validate trc pt against Mitsuba 3 (see the module docstring).")
     p.add_argument("--quick", action="store_true", help="64x64, 128 spp, noise-aware tolerance (default: off)")
     p.add_argument("--scenes", type=lambda s: [x for x in s.split(",") if x],
-                   help="comma-separated scenes (default: the Phong-free shipped and test scenes)")
+                   help="comma-separated scenes (default: every shipped and test scene)")
     p.add_argument("--frames", type=int_list, help="comma-separated frames (default: 0 if static, else first, middle and last; --quick first and last)")
     p.add_argument("--spp", type=ms.positive_int, help="even samples per pixel (default: 1024; --quick 128)")
     p.add_argument("--resolution", type=ms.parse_resolution, help="WxH (default: 128x128; --quick 64x64)")

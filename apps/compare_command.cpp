@@ -1,5 +1,7 @@
 // `trc compare SCENE`: one frame in diffuse mode and in radiance mode next to
-// a converged pt reference (cached on disk by scene content and settings).
+// a converged pt reference (cached on disk by scene content and settings), or
+// next to a reference image given with --reference (Mitsuba 3's, made by
+// tools/mitsuba_scene.py, for an independent one).
 // For each cache mode: wall time (shading plan + frame), records, and relMSE
 // over all pixels and over the glossy and the diffuse pixels the camera sees,
 // as a table on stdout, OUT/compare.json and OUT/stats.json, with a labelled
@@ -40,7 +42,9 @@ const CommandSpec &compareSpec() {
                       "material a ray through each pixel centre hits; misses and emitters count in 'all' only), and writes\n"
                       "OUT/compare.png (top: diffuse mode | radiance mode | reference; bottom: the two relative errors,\n"
                       "log scale 1e-4..1, | the glossy (white) and diffuse (grey) pixels), OUT/compare.json, OUT/stats.json\n"
-                      "and OUT/{diffuse,radiance,reference}.exr. The other options are trc render's.",
+                      "and OUT/{diffuse,radiance,reference}.exr. --reference FILE.exr replaces the pt reference with an image\n"
+                      "of the same frame and size, e.g. Mitsuba 3's: tools/mitsuba_scene.py SCENE --frame F --resolution WxH\n"
+                      "--bounces B --spp N --out FILE.exr. The other options are trc render's.",
                       {},
                       1};
         for (const OptionSpec &o : renderCommandSpec().options)
@@ -49,6 +53,8 @@ const CommandSpec &compareSpec() {
             if (o.name == "out") o.defaultText = "out/compare/<scene name>";
         s.options.push_back({"ref-spp", "N", "1024", "samples per pixel of the pt reference"});
         s.options.push_back({"ref-cache", "DIR", "out/reference-cache", "where references are kept"});
+        s.options.push_back({"reference", "FILE.exr", "none",
+                             "reference image of the frame at the render size instead of the pt reference (--ref-spp, --ref-cache unused)"});
         return s;
     }();
     return spec;
@@ -101,6 +107,18 @@ std::optional<Image> cachedReference(const ReferenceSpec &spec) {
     if (image.width != rs.width || image.height != rs.height)
         throw InputError(spec.path + ": cached reference is " + std::to_string(image.width) + "x" + std::to_string(image.height) + ", expected " +
                          std::to_string(rs.width) + "x" + std::to_string(rs.height) + " (delete it to render it again)");
+    return image;
+}
+
+/// The image given with --reference, checked for its size and for finite, non-negative pixels.
+Image givenReference(const std::string &path, const RenderSettings &rs) {
+    if (!std::filesystem::is_regular_file(path)) throw InputError("trc compare: --reference: " + path + ": no such file");
+    Image image = readExr(path);
+    if (image.width != rs.width || image.height != rs.height)
+        throw InputError("trc compare: --reference: " + path + " is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                         ", the render is " + std::to_string(rs.width) + "x" + std::to_string(rs.height) + " (--resolution)");
+    for (const Color3f &c : image.pixels)
+        if (!c.allFinite() || (c < 0.0f).any()) throw InputError("trc compare: --reference: " + path + ": a pixel is negative, NaN or infinite");
     return image;
 }
 
@@ -246,9 +264,9 @@ Image tile(const std::vector<Image> &panels, int columns) {
 }
 
 /// compare.png: the two cache modes and the reference over their errors and the glossy-pixel mask.
-Image compareGrid(const ModeRun &d, const ModeRun &r, const Image &ref, int refSpp, const std::vector<PixelClass> &classes, float exposure) {
-    return tile({labelled(d.image, "diffuse mode", exposure), labelled(r.image, "radiance mode", exposure),
-                 labelled(ref, "pt reference " + std::to_string(refSpp) + " spp", exposure),
+Image compareGrid(const ModeRun &d, const ModeRun &r, const Image &ref, const std::string &refLabel, const std::vector<PixelClass> &classes,
+                  float exposure) {
+    return tile({labelled(d.image, "diffuse mode", exposure), labelled(r.image, "radiance mode", exposure), labelled(ref, refLabel, exposure),
                  labelled(displayPanel(errorHeatmap(d.image, ref), exposure), "diffuse error", exposure),
                  labelled(displayPanel(errorHeatmap(r.image, ref), exposure), "radiance error", exposure),
                  labelled(displayPanel(classMask(classes, ref.width, ref.height), exposure), "glossy pixels", exposure)},
@@ -256,12 +274,14 @@ Image compareGrid(const ModeRun &d, const ModeRun &r, const Image &ref, int refS
 }
 
 /// compare.json: the scores of both modes and their ratios (radiance / diffuse).
-nlohmann::json compareJson(const Scene &scene, const RenderJob &job, int refSpp, const std::vector<PixelClass> &classes, const ModeRun &d,
-                           const ModeRun &r) {
+/// refFile: the --reference image, empty for the pt reference at refSpp.
+nlohmann::json compareJson(const Scene &scene, const RenderJob &job, int refSpp, const std::string &refFile, const std::vector<PixelClass> &classes,
+                           const ModeRun &d, const ModeRun &r) {
     return {{"scene", scene.path},
             {"frame", job.firstFrame},
             {"resolution", {job.render.width, job.render.height}},
-            {"ref_spp", refSpp},
+            {"reference", refFile.empty() ? nlohmann::json("pt") : nlohmann::json(refFile)},
+            {"ref_spp", refFile.empty() ? nlohmann::json(refSpp) : nlohmann::json()},
             {"glossy_pixels", countOf(classes, PixelClass::Glossy)},
             {"diffuse_pixels", countOf(classes, PixelClass::Diffuse)},
             {"modes", {{"diffuse", modeJson(d)}, {"radiance", modeJson(r)}}},
@@ -269,9 +289,9 @@ nlohmann::json compareJson(const Scene &scene, const RenderJob &job, int refSpp,
 }
 
 /// The table on stdout.
-void printReport(const Scene &scene, const RenderJob &job, int refSpp, const std::vector<PixelClass> &classes, const ModeRun &d, const ModeRun &r,
-                 const std::string &png, const std::string &json) {
-    std::printf("%s frame %d, %dx%d, against pt at %d spp\n", scene.path.c_str(), job.firstFrame, job.render.width, job.render.height, refSpp);
+void printReport(const Scene &scene, const RenderJob &job, const std::string &refLabel, const std::vector<PixelClass> &classes, const ModeRun &d,
+                 const ModeRun &r, const std::string &png, const std::string &json) {
+    std::printf("%s frame %d, %dx%d, against %s\n", scene.path.c_str(), job.firstFrame, job.render.width, job.render.height, refLabel.c_str());
     std::printf("%-10s %8s %12s %12s %11s %14s %15s %10s\n", "mode", "seconds", "irr.records", "rad.records", "relMSE all", "relMSE glossy",
                 "relMSE diffuse", "RMSE");
     for (const ModeRun *m : {&d, &r})
@@ -301,32 +321,44 @@ int compareCommand(const std::vector<std::string> &argv) {
     const RenderThreads threads(job.threads);
     Accel accel(scene);
     ModeRun diffuse = planMode(RenderMode::Diffuse, scene, job), radiance = planMode(RenderMode::Radiance, scene, job);
-    makeDirectory(cacheDir, "ref-cache");
-    const ReferenceSpec refSpec = referenceSpec(scene, job, refSpp, cacheDir);
-    std::optional<Image> cachedRef = cachedReference(refSpec);
+    const std::string refFile = args.get("reference").value_or("");
+    if (args.has("reference") && refFile.empty()) throw InputError("trc compare: --reference: empty file name");
+    std::optional<Image> givenRef, cachedRef;
+    std::optional<ReferenceSpec> refSpec;
+    if (!refFile.empty()) {
+        givenRef = givenReference(refFile, job.render);
+    } else {
+        makeDirectory(cacheDir, "ref-cache");
+        refSpec = referenceSpec(scene, job, refSpp, cacheDir);
+        cachedRef = cachedReference(*refSpec);
+    }
     makeDirectory(job.outDir, "out"); // only now: bad input leaves no output behind
-    const Image ref = cachedRef ? std::move(*cachedRef) : renderReference(accel, refSpec, job.firstFrame, job.quiet);
+    const Image ref = givenRef    ? std::move(*givenRef)
+                      : cachedRef ? std::move(*cachedRef)
+                                  : renderReference(accel, *refSpec, job.firstFrame, job.quiet);
+    const std::string refLabel =
+        refFile.empty() ? "pt reference " + std::to_string(refSpp) + " spp" : "reference " + std::filesystem::path(refFile).filename().string();
     const std::vector<PixelClass> classes = classifyPixels(accel, scene, job.firstFrame, job.render);
     renderMode(diffuse, accel, job, ref, classes);
     renderMode(radiance, accel, job, ref, classes);
 
     auto out = [&](const char *name) { return (std::filesystem::path(job.outDir) / name).string(); };
-    writePng(compareGrid(diffuse, radiance, ref, refSpp, classes, job.exposure), out("compare.png"), job.exposure);
+    writePng(compareGrid(diffuse, radiance, ref, refLabel, classes, job.exposure), out("compare.png"), job.exposure);
     writeExr(diffuse.image, out("diffuse.exr"));
     writeExr(radiance.image, out("radiance.exr"));
     writeExr(ref, out("reference.exr"));
-    const nlohmann::json result = compareJson(scene, job, refSpp, classes, diffuse, radiance);
+    const nlohmann::json result = compareJson(scene, job, refSpp, refFile, classes, diffuse, radiance);
     writeTextAtomically(out("compare.json"), result.dump(2) + "\n");
     nlohmann::json stats = result;
     stats["trc_version"] = TRC_VERSION;
     stats["settings"] = job.toJson(threads.count());
     stats["settings"].erase("mode");
-    stats["settings"]["ref_cache"] = cacheDir;
+    if (refFile.empty()) stats["settings"]["ref_cache"] = cacheDir;
     for (const ModeRun *m : {&diffuse, &radiance}) stats["modes"][m->name]["frame_stats"] = cacheFrameJson(m->stats);
     stats["total_seconds"] = start.seconds();
     stats["peak_rss_mb"] = peakRssMb();
     writeTextAtomically(out("stats.json"), stats.dump(2) + "\n");
-    printReport(scene, job, refSpp, classes, diffuse, radiance, out("compare.png"), out("compare.json"));
+    printReport(scene, job, refLabel, classes, diffuse, radiance, out("compare.png"), out("compare.json"));
     return 0;
 }
 

@@ -103,3 +103,49 @@ TEST_CASE("trc compare with a bad option: one error line, exit status 2, nothing
     CHECK_FALSE(std::filesystem::exists(out));
     CHECK_FALSE(std::filesystem::exists(dir.file("ref")));
 }
+
+TEST_CASE("trc compare --reference scores against the given image and renders no pt reference", "[compare]") {
+    test::TempDir dir;
+    const std::string out = dir.file("cmp"), given = dir.file("given.exr");
+    Image ref(32, 24);
+    for (int y = 0; y < ref.height; ++y)
+        for (int x = 0; x < ref.width; ++x) ref.at(x, y) = Color3f(0.01f * float(x), 0.02f * float(y), 0.3f);
+    writeExr(ref, given);
+    const Run r = runTrc(dir, "compare " + test::sourcePath("scenes/glossy-spheres.json") +
+                                  " --resolution 32x24 --spp 2 --bounces 1 --hemisphere 6 --quiet --out " + out + " --ref-cache " +
+                                  dir.file("ref") + " --reference " + given);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_FALSE(std::filesystem::exists(dir.file("ref")));
+    const auto json = nlohmann::json::parse(slurp(out + "/compare.json"));
+    CHECK(json["reference"] == given);
+    CHECK(json["ref_spp"].is_null());
+    const Image written = readExr(out + "/reference.exr");
+    REQUIRE(written.pixels.size() == ref.pixels.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < ref.pixels.size(); ++i) differ += (written.pixels[i] != ref.pixels[i]).any();
+    CHECK(differ == 0);
+    for (const char *mode : {"diffuse", "radiance"}) {
+        const double rel = test::relMse(readExr(out + "/" + mode + ".exr"), ref);
+        INFO(mode << ": relMSE of " << mode << ".exr against the given image " << rel);
+        CHECK(json["modes"][mode]["relmse_all"].get<double>() == Approx(rel).epsilon(1e-9));
+    }
+    CHECK(r.out.find("against reference given.exr") != std::string::npos);
+}
+
+TEST_CASE("trc compare --reference of the wrong size or missing: one error line, exit status 2, nothing written", "[compare]") {
+    test::TempDir dir;
+    const std::string out = dir.file("cmp"), given = dir.file("given.exr");
+    writeExr(Image(16, 16), given);
+    for (const std::string &file : {given, dir.file("missing.exr")}) {
+        const Run r = runTrc(dir, "compare " + test::sourcePath("scenes/glossy-spheres.json") + " --resolution 32x24 --quiet --out " + out +
+                                      " --ref-cache " + dir.file("ref") + " --reference " + file);
+        INFO(r.err);
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find("--reference") != std::string::npos);
+        CHECK(r.out.empty());
+        CHECK_FALSE(std::filesystem::exists(out));
+        CHECK_FALSE(std::filesystem::exists(dir.file("ref")));
+    }
+}

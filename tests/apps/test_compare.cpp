@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 using namespace trc;
 using test::lines;
@@ -91,17 +93,25 @@ TEST_CASE("trc compare writes the grid, compare.json and stats.json", "[compare]
     CHECK(r.out.find("relMSE glossy") != std::string::npos);
 }
 
-TEST_CASE("trc compare with a bad option: one error line, exit status 2, nothing written", "[compare]") {
+TEST_CASE("trc compare with bad input: one error line, exit status 2, nothing written", "[compare]") {
     test::TempDir dir;
-    const std::string out = dir.file("cmp");
-    const Run r = runTrc(dir, "compare " + test::sourcePath("scenes/glossy-spheres.json") + " --ref-spp 0 --quiet --out " + out + " --ref-cache " +
-                                  dir.file("ref"));
-    CHECK(r.status == 2);
-    CHECK(lines(r.err) == 1);
-    CHECK(r.err.find("--ref-spp") != std::string::npos);
-    CHECK(r.out.empty());
-    CHECK_FALSE(std::filesystem::exists(out));
-    CHECK_FALSE(std::filesystem::exists(dir.file("ref")));
+    const std::string out = dir.file("cmp"), given = dir.file("given.exr");
+    writeExr(Image(16, 16), given);
+    // (options, the option the error line names): a bad option, a --reference of the wrong size, a missing one
+    const std::vector<std::pair<std::string, std::string>> cases = {{"--ref-spp 0", "--ref-spp"},
+                                                                    {"--resolution 32x24 --reference " + given, "--reference"},
+                                                                    {"--resolution 32x24 --reference " + dir.file("missing.exr"), "--reference"}};
+    for (const auto &[options, option] : cases) {
+        const Run r = runTrc(dir, "compare " + test::sourcePath("scenes/glossy-spheres.json") + " " + options + " --quiet --out " + out +
+                                      " --ref-cache " + dir.file("ref"));
+        INFO(options << ": " << r.err);
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(option) != std::string::npos);
+        CHECK(r.out.empty());
+        CHECK_FALSE(std::filesystem::exists(out));
+        CHECK_FALSE(std::filesystem::exists(dir.file("ref")));
+    }
 }
 
 TEST_CASE("trc compare --reference scores against the given image and renders no pt reference", "[compare]") {
@@ -131,21 +141,4 @@ TEST_CASE("trc compare --reference scores against the given image and renders no
         CHECK(json["modes"][mode]["relmse_all"].get<double>() == Approx(rel).epsilon(1e-9));
     }
     CHECK(r.out.find("against reference given.exr") != std::string::npos);
-}
-
-TEST_CASE("trc compare --reference of the wrong size or missing: one error line, exit status 2, nothing written", "[compare]") {
-    test::TempDir dir;
-    const std::string out = dir.file("cmp"), given = dir.file("given.exr");
-    writeExr(Image(16, 16), given);
-    for (const std::string &file : {given, dir.file("missing.exr")}) {
-        const Run r = runTrc(dir, "compare " + test::sourcePath("scenes/glossy-spheres.json") + " --resolution 32x24 --quiet --out " + out +
-                                      " --ref-cache " + dir.file("ref") + " --reference " + file);
-        INFO(r.err);
-        CHECK(r.status == 2);
-        CHECK(lines(r.err) == 1);
-        CHECK(r.err.find("--reference") != std::string::npos);
-        CHECK(r.out.empty());
-        CHECK_FALSE(std::filesystem::exists(out));
-        CHECK_FALSE(std::filesystem::exists(dir.file("ref")));
-    }
 }

@@ -60,7 +60,7 @@ add_test(NAME mitsuba_scene_orientation
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/mitsuba-orientation)
 # The trcphong plugin (tools/mitsuba_phong.py) against trc's modified Phong: eval, albedo, sampler, renders.
 add_test(NAME mitsuba_phong_plugin
-  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_mitsuba_phong.py)
+  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_mitsuba_phong.py --out ${CMAKE_BINARY_DIR}/mitsuba-phong)
 add_test(NAME mitsuba_reference_quick
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/validate_reference.py --quick
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/mitsuba-quick)

@@ -16,7 +16,8 @@ Options and defaults:
   --seed S          Mitsuba sampler seed (default: 0)
   --variant V       Mitsuba variant (default: llvm_ad_rgb)
   --xml FILE.xml    also write the scene as Mitsuba XML (meshes as PLY files in
-                    FILE-meshes/ next to it) (default: none)
+                    FILE-meshes/ next to it; Phong is <bsdf type="trcphong">, so loading
+                    it needs tools/mitsuba_phong.py's register() first) (default: none)
 
 The mapping (see tools/README.md):
   diffuse  -> twosided diffuse(albedo)
@@ -455,6 +456,9 @@ def write_xml(mi, scene_dict, path):
     tmp = _temp_name(path)
     try:
         state = mi.parser.parse_dict(mi.parser.ParserConfig(mi.variant()), scene_dict)
+        for i in range(len(state.nodes)):  # the parser knows no Python plugin's object type
+            if state.nodes[i].props.plugin_name() == mitsuba_phong.NAME:
+                state.nodes[i].type = mi.ObjectType.BSDF
         mi.parser.write_file(state, tmp)
         os.replace(tmp, path)
     finally:

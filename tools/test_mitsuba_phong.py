@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks the trcphong Mitsuba 3 plugin (tools/mitsuba_phong.py) against trc's modified Phong.
 
-    tools/test_mitsuba_phong.py [--variant V]
+    tools/test_mitsuba_phong.py [--variant V] [--out DIR]
 
 The reference is the formula of docs/algorithms.md §7.2 and §7.4, written here again in NumPy
 (float64) without the plugin's code:
@@ -26,7 +26,9 @@ Checks:
       16 x 32 (theta, phi) histogram (plus a bin for invalid samples) against the pdf's integral
       over each bin (p >= 1e-4).
   (d) a small scene with Phong materials (tests/scenes/phong-box.json, through
-      tools/mitsuba_scene.py), and a grazing view of e = 1e5, render finite and non-negative.
+      tools/mitsuba_scene.py), and a grazing view of e = 1e5, render finite and non-negative;
+      the scene written as XML (--xml, DIR/phong-box.xml) renders the same image (to 1e-4 of its
+      brightest pixel: the XML's decimals round the camera and the values).
 
 Exit status: 0 all checks pass, 1 some check fails, 2 bad usage.
 """
@@ -305,12 +307,18 @@ def check_albedo_and_sampler(pl):
 
 # ---------------------------------------------------------------- (d) scenes
 
-def check_scenes(pl):
+def check_scenes(pl, out):
     scene = os.path.join(ROOT, "tests", "scenes", "phong-box.json")
-    img, _ = ms.render_frame(scene, 0, spp=8, bounces=3, resolution=(32, 32), seed=0)
+    xml = os.path.join(out, "phong-box.xml")
+    mi, loaded, spp = ms.load_frame(scene, 0, spp=8, bounces=3, resolution=(32, 32), seed=0, xml=xml)
+    img, _ = ms.render_loaded(mi, loaded, spp, 0)
     check(np.isfinite(img).all() and (img >= 0).all() and img.mean() > 0.01,
           f"scene phong-box: 32x32 render finite, non-negative, lit (mean {img.mean():.4f})")
-    mi = pl.mi
+    again, _ = ms.render_loaded(mi, mi.load_file(xml), spp, 0)
+    # the XML's decimal numbers round the camera and the values by ~1e-7: the same image to float rounding
+    diff = float(np.max(np.abs(img - again)))
+    check(diff <= 1e-4 * float(img.max()), f"scene phong-box: the --xml file (bsdf type trcphong) renders the same image "
+                                           f"(largest difference {diff:.1e})")
     d = {"type": "scene", "integrator": {"type": "path", "max_depth": 5},
          "sensor": {"type": "perspective", "fov": 40, "to_world": mi.ScalarTransform4f().look_at(
              origin=[0, 0.05, 3], target=[0, 0, 0], up=[0, 1, 0]),
@@ -331,7 +339,10 @@ def check_scenes(pl):
 def main():
     ap = ms._Parser(prog="test_mitsuba_phong.py")
     ap.add_argument("--variant", default=ms.DEFAULT_VARIANT, help=f"Mitsuba variant (default: {ms.DEFAULT_VARIANT})")
+    ap.add_argument("--out", default=os.path.join("out", "test-mitsuba-phong"),
+                    help="scratch folder (default: out/test-mitsuba-phong)")
     args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
     try:
         pl = Plugin(args.variant)
     except ms.InputError as e:
@@ -339,7 +350,7 @@ def main():
         return 2
     check_eval(pl)
     check_albedo_and_sampler(pl)
-    check_scenes(pl)
+    check_scenes(pl, args.out)
     print(f"{len(FAILURES)} check(s) failed" if FAILURES else "all checks passed")
     return 1 if FAILURES else 0
 

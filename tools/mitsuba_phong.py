@@ -37,6 +37,20 @@ def luminance(c):
     return LUM[0] * float(c[0]) + LUM[1] * float(c[1]) + LUM[2] * float(c[2])
 
 
+def parameter_problem(diffuse, specular, exponent):
+    """None for valid parameters, else what is wrong (one line): colours of three finite values >= 0,
+    a finite exponent > 0 (trc's scene loader asks the same)."""
+    try:
+        d, s, e = [float(x) for x in diffuse], [float(x) for x in specular], float(exponent)
+    except (TypeError, ValueError):
+        return "diffuse and specular must be [r, g, b] and exponent a number"
+    if len(d) != 3 or len(s) != 3 or min(d + s) < 0 or not all(map(math.isfinite, d + s)):
+        return f"diffuse and specular must be three finite values >= 0 (got {diffuse}, {specular})"
+    if not (e > 0 and math.isfinite(e)):
+        return f"exponent must be finite and > 0 (got {exponent})"
+    return None
+
+
 def bsdf_class():
     """The plugin class for the current Mitsuba variant (mi.BSDF exists only once a variant is set)."""
     import drjit as dr
@@ -47,13 +61,11 @@ def bsdf_class():
 
         def __init__(self, props):
             mi.BSDF.__init__(self, props)
-            d = [float(x) for x in props.get("diffuse", [0.5, 0.5, 0.5])]
-            s = [float(x) for x in props.get("specular", [0.2, 0.2, 0.2])]
-            e = float(props.get("exponent", 30.0))
-            if len(d) != 3 or len(s) != 3 or min(d + s) < 0 or not all(map(math.isfinite, d + s)):
-                raise ValueError(f"{NAME}: diffuse and specular must be three finite values >= 0 (got {d}, {s})")
-            if not (e > 0 and math.isfinite(e)):
-                raise ValueError(f"{NAME}: exponent must be finite and > 0 (got {e})")
+            d, s, e = props.get("diffuse", [0.5] * 3), props.get("specular", [0.2] * 3), props.get("exponent", 30.0)
+            problem = parameter_problem(d, s, e)
+            if problem:
+                raise ValueError(f"{NAME}: {problem}")
+            d, s, e = [float(x) for x in d], [float(x) for x in s], float(e)
             self.diffuse, self.specular, self.exponent = d, s, e
             ld, ls = luminance(d), luminance(s)
             self.p_specular = ls / (ld + ls) if ld + ls > 0 else 0.0

@@ -89,6 +89,11 @@ def check_supported(scene, path):
         kind = mat.get("type")
         if kind not in ("diffuse", "ggx", "phong", "emitter"):
             raise InputError(f"{path}: materials.{name}.type: unknown material type {kind!r}")
+        if kind == "phong":
+            problem = mitsuba_phong.parameter_problem(mat.get("diffuse", [0.5] * 3), mat.get("specular", [0.2] * 3),
+                                                      mat.get("exponent", 30.0))
+            if problem:
+                raise InputError(f"{path}: materials.{name}: {problem}")
     for i, obj in enumerate(scene.get("objects", [])):
         if "material" not in obj:
             raise InputError(f"{path}: objects[{i}]: a mesh without \"material\" (MTL materials) "

@@ -22,8 +22,8 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
                   visible in both; its clockwise twin beside it: black in both.
   keys        eval_transform / eval_camera against hand-computed values (slerp,
               nearest key holds).
-  errors      unknown material type, missing scene and bad option: exit status 2, one
-              line, nothing written.
+  errors      unknown material type, a Phong exponent of 0, missing scene and bad option:
+              exit status 2, one line, nothing written.
   phong       the converter maps phong to twosided trcphong with trc's defaults (the
               plugin itself: tools/test_mitsuba_phong.py).
 
@@ -207,6 +207,14 @@ def check_errors(out):
     check(p.returncode == 2 and len(lines) == 1 and bad in lines[0] and "materials.red" in lines[0]
           and "velvet" in lines[0], f"errors: unknown material type refused, exit 2, one line ({p.stderr.strip()!r})")
     check(not os.path.exists(os.path.join(out, "x.exr")), "errors: nothing written for a refused scene")
+    scene["materials"]["red"] = {"type": "phong", "exponent": 0}
+    with open(bad, "w") as f:
+        json.dump(scene, f)
+    p = run_tool(bad, "--out", os.path.join(out, "x.exr"))
+    lines = p.stderr.strip().splitlines()
+    check(p.returncode == 2 and len(lines) == 1 and "materials.red" in lines[0] and "exponent" in lines[0]
+          and not os.path.exists(os.path.join(out, "x.exr")),
+          f"errors: a Phong exponent of 0 refused, exit 2, one line, nothing written ({p.stderr.strip()!r})")
     phong = ms.material_bsdf({"type": "phong", "specular": [0.1, 0.2, 0.3]})
     check(phong == {"type": "twosided", "bsdf": {"type": "trcphong", "diffuse": [0.5, 0.5, 0.5],
                                                  "specular": [0.1, 0.2, 0.3], "exponent": 30.0}},

@@ -62,6 +62,9 @@ set(TRC_VENV_TEST sh ${CMAKE_CURRENT_SOURCE_DIR}/venv_test.sh ${TRC_PYTHON})
 add_test(NAME mitsuba_scene_orientation
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_mitsuba_scene.py
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/mitsuba-orientation)
+# The trcphong plugin (tools/mitsuba_phong.py) against trc's modified Phong: eval, albedo, sampler, renders.
+add_test(NAME mitsuba_phong_plugin
+  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_mitsuba_phong.py --out ${CMAKE_BINARY_DIR}/mitsuba-phong)
 add_test(NAME mitsuba_reference_quick
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/validate_reference.py --quick
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/mitsuba-quick)
@@ -75,5 +78,6 @@ foreach(case same-pixels kill-worker kill-client bad-input)
             --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/farm-tests)
   set_tests_properties(farm_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RESOURCE_LOCK dask_farm)
 endforeach()
-set_tests_properties(mitsuba_scene_orientation mitsuba_reference_quick flicker_tool_agrees_with_trc_diff PROPERTIES SKIP_RETURN_CODE 77)
-set_tests_properties(mitsuba_scene_orientation mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
+  PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -30,6 +30,7 @@ add_executable(trc_tests
   radiance/modes/test_hard_scenes.cpp
   radiance/modes/test_lookup_rate.cpp
   radiance/plan/test_effects.cpp
+  radiance/temporal/test_record_store.cpp
   radiance/temporal/test_serialization.cpp
   radiance/temporal/test_temporal.cpp)
 target_link_libraries(trc_tests PRIVATE trc_app Catch2::Catch2WithMain)

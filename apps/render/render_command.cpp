@@ -92,6 +92,7 @@ nlohmann::json cacheFrameJson(const CacheFrameStats &s) {
             {"irradiance_records", s.recordsCreated},
             {"radiance_records", s.radianceRecordsCreated},
             {"records_gathered", s.candidatesComputed},
+            {"records_rejected", s.rejectedRecords},
             {"pixels_needing_record", s.pixels ? double(created) / double(s.pixels) : 0.0},
             {"irradiance_lookups", lookupJson(s.lookups.irradiance)},
             {"radiance_lookups", lookupJson(s.lookups.radiance)},

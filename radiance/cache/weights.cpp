@@ -1,5 +1,7 @@
 #include "radiance/cache/weights.h"
 
+#include <cmath>
+
 namespace trc {
 
 const EnumNames<WeightKind> &weightKindNames() {
@@ -9,25 +11,33 @@ const EnumNames<WeightKind> &weightKindNames() {
 
 namespace {
 
-/// A record of no radius (0, or NaN) covers nothing: its weight is 0 everywhere instead of a division by zero.
-bool coversNothing(const RecordSupport &r) { return !(r.radius > 0.0f); }
+/// The two terms both weights are built from: the distance ratio |p - p_i| / R_i and the normal term sqrt(1 - n.n_i).
+/// False (the record weighs 0) for a record of no radius (0, or NaN: no division by zero) and where either term is
+/// NaN: a NaN must never read as "on the record" (Ward's cap would give it 1e6).
+bool weightTerms(const Point3f &p, const Normal3f &n, const RecordSupport &r, float &distance, float &normal) {
+    if (!(r.radius > 0.0f)) return false;
+    distance = (p - r.p).norm() / r.radius;
+    const float c = n.dot(r.n);
+    normal = safeSqrt(1.0f - c);
+    return !std::isnan(distance) && !std::isnan(c);
+}
 
 } // namespace
 
 // Tabellion & Lamorlette 2004 (reconstructed; docs/algorithms.md §5.2):
 // w = 1 - kappa max(|p - p_i| / R_i, sqrt(1 - n.n_i) / sqrt(1 - cos 10 deg)).
 float weightKappaMax(const Point3f &p, const Normal3f &n, const RecordSupport &r, float kappa) {
-    if (coversNothing(r)) return 0.0f;
-    const float ePI = (p - r.p).norm() / r.radius;
-    const float eNI = safeSqrt(1.0f - n.dot(r.n)) / kNormalTolerance;
-    return 1.0f - kappa * std::max(ePI, eNI);
+    float ePI, normal;
+    if (!weightTerms(p, n, r, ePI, normal)) return 0.0f;
+    return 1.0f - kappa * std::max(ePI, normal / kNormalTolerance);
 }
 
 // Ward et al. 1988 (docs/algorithms.md §5.3): w = 1 / (|p - p_i| / R_i + sqrt(1 - n.n_i)), used where w > 1/a;
 // returned as w - 1/a, which is also the interpolation weight (trc's choice).
 float weightWard(const Point3f &p, const Normal3f &n, const RecordSupport &r, float accuracy) {
-    if (coversNothing(r)) return 0.0f;
-    const float e = (p - r.p).norm() / r.radius + safeSqrt(1.0f - n.dot(r.n));
+    float distance, normal;
+    if (!weightTerms(p, n, r, distance, normal)) return 0.0f;
+    const float e = distance + normal;
     const float w = e > 1e-6f ? 1.0f / e : 1e6f;
     return w - 1.0f / accuracy;
 }

@@ -76,17 +76,18 @@ RadianceInterpolation RadianceCache::interpolate(const Point3f &p, const Frame &
     forEachUsable(p, F.n, [&](uint32_t id, const RadianceRecord &r, float w) {
         const WorldRecord &k = world_[id];
         const Vector3f d = p - r.p;
-        float ds = k.s.dot(d), dt = k.t.dot(d);
+        const float ds = k.s.dot(d), dt = k.t.dot(d);
         // Krivanek et al. 2005 eq. 11 translational term; dropped where it would turn the record's irradiance negative
-        // (trc's sign test, docs/algorithms.md §2.4).
-        if (((k.E + ds * k.dEs + dt * k.dEt) < 0.0f).any()) ds = dt = 0.0f;
+        // or not finite (trc's sign test, docs/algorithms.md §2.4): a NaN never passes as non-negative.
+        const Color3f withGradients = k.E + ds * k.dEs + dt * k.dEt;
+        const bool gradients = isFinite(withGradients) && (withGradients >= 0.0f).all();
         if (sameFrame && !(r.frame.n == F.n && r.frame.s == F.s && r.frame.t == F.t)) {
             sameFrame = false;
             if (out.records > 0) rotate(frameMatrix(F), local, scratch);
         }
         const std::vector<float> &L = sameFrame ? r.lambda : k.lambda, &gS = sameFrame ? r.gradS : k.gradS, &gT = sameFrame ? r.gradT : k.gradT;
         float *acc = sameFrame ? local : scratch;
-        for (int i = 0; i < count; ++i) acc[i] += w * (L[size_t(i)] + ds * gS[size_t(i)] + dt * gT[size_t(i)]);
+        for (int i = 0; i < count; ++i) acc[i] += w * (gradients ? L[size_t(i)] + ds * gS[size_t(i)] + dt * gT[size_t(i)] : L[size_t(i)]);
         out.weightSum += w;
         ++out.records;
     });

@@ -56,4 +56,9 @@ RadianceRecord RadianceRecord::read(BinaryReader &in) {
     return r;
 }
 
+bool finiteValue(const RadianceRecord &r) {
+    const auto finite = [](const std::vector<float> &v) { return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }); };
+    return finite(r.lambda) && finite(r.gradS) && finite(r.gradT);
+}
+
 } // namespace trc

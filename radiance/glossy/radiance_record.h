@@ -25,6 +25,10 @@ struct RadianceRecord : RecordSupport {
     static RadianceRecord read(BinaryReader &in);
 };
 
+/// Every coefficient of Lambda and of its gradients is finite: a record that may be inserted (a NaN or Inf one is
+/// rejected where it is made).
+bool finiteValue(const RadianceRecord &r);
+
 /// The clamped-cosine zonal coefficients z_l = 2 pi int_0^1 mu Pbar_l^0(mu) d mu, l = 0..kShMaxBand, so that
 /// the irradiance of radiance with coefficients lambda about the frame's z axis is E = sum_l z_l lambda_l0.
 const std::vector<double> &clampedCosineZonal();

@@ -20,4 +20,6 @@ IrradianceRecord IrradianceRecord::read(BinaryReader &in) {
     return r;
 }
 
+bool finiteValue(const IrradianceRecord &r) { return isFinite(r.E) && r.rotationalGradient.allFinite() && r.translationalGradient.allFinite(); }
+
 } // namespace trc

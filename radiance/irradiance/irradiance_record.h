@@ -16,4 +16,7 @@ struct IrradianceRecord : RecordSupport {
     static IrradianceRecord read(BinaryReader &in);
 };
 
+/// E and both gradients are finite: a record that may be inserted (a NaN or Inf one is rejected where it is made).
+bool finiteValue(const IrradianceRecord &r);
+
 } // namespace trc

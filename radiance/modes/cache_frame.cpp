@@ -37,6 +37,7 @@ void CacheFrameStats::write(BinaryWriter &w) const {
     w.put(recordsCreated);
     w.put(radianceRecordsCreated);
     w.put(candidatesComputed);
+    w.put(rejectedRecords);
     lookups.write(w);
     radianceTimes.write(w);
     w.put(pixels);
@@ -52,6 +53,7 @@ CacheFrameStats CacheFrameStats::read(BinaryReader &in) {
     in.get(s.recordsCreated);
     in.get(s.radianceRecordsCreated);
     in.get(s.candidatesComputed);
+    in.get(s.rejectedRecords);
     s.lookups = LookupCounters::read(in);
     s.radianceTimes = RadianceRecordTimes::read(in);
     in.get(s.pixels);

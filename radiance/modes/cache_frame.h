@@ -62,6 +62,7 @@ struct CacheFrameStats {
     uint64_t recordsCreated = 0;          ///< irradiance records
     uint64_t radianceRecordsCreated = 0;
     uint64_t candidatesComputed = 0;      ///< records gathered (both kinds), including those a pass then found redundant
+    uint64_t rejectedRecords = 0;         ///< records gathered with a non-finite value, not inserted (placement and replacements)
     LookupCounters lookups;               ///< of the shading pass (fallbacks: samples path traced instead)
     RadianceRecordTimes radianceTimes;    ///< thread-seconds in SH projection and gradients of radiance records
     uint64_t pixels = 0;

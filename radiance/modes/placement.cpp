@@ -118,6 +118,13 @@ void insertCandidates(const std::vector<uint64_t> &pixels, std::vector<Candidate
     }
 }
 
+/// A gathered record with a NaN or Inf value is dropped where it is made, and counted: it never reaches a cache.
+template <class R> void rejectNonFinite(std::optional<R> &r, uint64_t &rejected) {
+    if (!r || finiteValue(*r)) return;
+    r.reset();
+    ++rejected;
+}
+
 /// One chunk of a placement pass: its pixels that lack coverage get a record computed in parallel, then inserted in order.
 void placeChunk(const FrameContext &c, const std::vector<uint64_t> &pixels, FrameCaches &caches, CacheFrameStats &stats,
                 std::vector<PlacedRecord> *placed) {
@@ -138,7 +145,11 @@ void placeChunk(const FrameContext &c, const std::vector<uint64_t> &pixels, Fram
             else
                 candidates[i].irradiance = computeIrradianceRecord(gather, places[i]->at, rng, rays, trace);
         }
+        uint64_t rejected = 0;
+        rejectNonFinite(candidates[i].radiance, rejected);
+        rejectNonFinite(candidates[i].irradiance, rejected);
         std::lock_guard<std::mutex> lock(mutex);
+        stats.rejectedRecords += rejected;
         stats.recordRays += rays;
         stats.radianceTimes.projection += times.projection;
         stats.radianceTimes.gradients += times.gradients;

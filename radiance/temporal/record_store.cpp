@@ -6,6 +6,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <cmath>
+
 namespace trc {
 
 namespace {
@@ -45,6 +47,9 @@ bool stillSeen(const StepContext &c, const Point3f &p, RayCounters &rays) {
     ++rays.camera;
     const Vector3f v = p - c.camera.eye;
     const float d = v.norm();
+    // A point at the eye (d == 0, or so close that |v| underflows) is not seen: no camera ray reaches a surface at
+    // distance 0, and v / d would be NaN.
+    if (!(d > 0.0f)) return false;
     Hit hit;
     return !c.accel.intersect(Ray(c.camera.eye, v / d), hit) || hit.t >= d * (1.0f - 1e-3f) - 1e-4f * c.accel.sceneScale();
 }
@@ -132,9 +137,13 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
         p.born = gatherAt(old.born, p.at, movedFrame(recordFrame(old.born), d), c, rng, rays[k], &p.trace);
     });
     for (size_t k = 0; k < due.size(); ++k) {
+        stats.cache.recordRays += rays[k];
+        if (!finiteValue(fresh[k].born)) { // rejected where it is made: the old record's life ends without a successor
+            ++stats.cache.rejectedRecords;
+            continue;
+        }
         records[due[k]].successor = int(records.size());
         records.push_back(std::move(fresh[k]));
-        stats.cache.recordRays += rays[k];
         ++stats.replaced;
         ++stats.created;
     }
@@ -189,16 +198,26 @@ void Store<R>::adopt(const StepContext &c, FrameCaches &caches, std::vector<Plac
     }
 }
 
+template <class R> double lifespanFloor(const std::vector<Persistent<R>> &records, int t, TauKind tau) {
+    double total = 0.0;
+    size_t count = 0;
+    for (const Persistent<R> &p : records) {
+        if (p.t0 != t) continue;
+        const double m = magnitude(p.born, tau);
+        if (!std::isfinite(m)) continue; // one NaN or Inf record would poison every lifespan of the frame
+        total += m;
+        ++count;
+    }
+    // docs/algorithms.md §1.3: f = max(1e-3 x the mean over the records born at t, 1e-12) keeps dark records finite;
+    // born at t, not alive at t: their values are the ones measured at t (carried records hold older light).
+    return std::max(1e-3 * total / double(std::max<size_t>(1, count)), 1e-12);
+}
+
 template <class R> void Store<R>::estimate(const StepContext &c, const StepContext *next, TemporalFrameStats &stats) {
     std::vector<size_t> born;
-    double total = 0.0;
     for (size_t i = 0; i < records.size(); ++i)
-        if (records[i].t0 == c.frame) {
-            born.push_back(i);
-            total += magnitude(records[i].born, c.job.temporal.tau);
-        }
-    // docs/algorithms.md §1.3: a floor of 1e-3 x the frame's mean keeps dark records finite.
-    const double floor = std::max(1e-3 * total / double(std::max<size_t>(1, born.size())), 1e-12);
+        if (records[i].t0 == c.frame) born.push_back(i);
+    const double floor = lifespanFloor(records, c.frame, c.job.temporal.tau);
     std::vector<RayCounters> rays(born.size());
     tbb::parallel_for(size_t(0), born.size(), [&](size_t k) {
         Persistent<R> &p = records[born[k]];
@@ -207,7 +226,8 @@ template <class R> void Store<R>::estimate(const StepContext &c, const StepConte
         } else {
             const R est = predicted(c, *next, p, born[k], rays[k]);
             p.n = lifespan(change(p.born, est, c.job.temporal.tau, floor), c.job.temporal.accuracy, c.job.temporal.maxLifespan);
-            p.estimate = est;
+            if (finiteValue(est)) p.estimate = est; // a NaN estimate changes by NaN: n = 1, the born value
+
         }
         p.trace = GatherTrace();
     });
@@ -216,6 +236,8 @@ template <class R> void Store<R>::estimate(const StepContext &c, const StepConte
 
 template class Store<IrradianceRecord>;
 template class Store<RadianceRecord>;
+template double lifespanFloor(const std::vector<Persistent<IrradianceRecord>> &, int, TauKind);
+template double lifespanFloor(const std::vector<Persistent<RadianceRecord>> &, int, TauKind);
 
 void TemporalSequence::fill(const StepContext &c, FrameCaches &caches, TemporalMode mode) {
     irradiance.fill(c, caches, mode, irradianceIds);

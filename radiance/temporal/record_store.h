@@ -80,6 +80,10 @@ public:
     void estimate(const StepContext &c, const StepContext *next, TemporalFrameStats &stats);
 };
 
+/// The dark floor of the lifespans of the records born at frame t (docs/algorithms.md §1.3): 1e-3 x the mean
+/// magnitude of those records, at least 1e-12; records of non-finite magnitude are left out of the mean.
+template <class R> double lifespanFloor(const std::vector<Persistent<R>> &records, int t, TauKind tau);
+
 /// Both kinds' stores of a sequence.
 struct TemporalSequence {
     Store<IrradianceRecord> irradiance;

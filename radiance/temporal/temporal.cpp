@@ -1,6 +1,7 @@
 #include "radiance/temporal/temporal.h"
 
 #include <cmath>
+#include <limits>
 
 namespace trc {
 
@@ -27,7 +28,8 @@ TemporalPlan planTemporal(TemporalMode requested, bool lightingChanges, int fram
 }
 
 double temporalChange(double y0, double y1, double floor) {
-    // docs/algorithms.md §1.3: never divide by E(t0) itself; a floor keeps dark records finite.
+    if (std::isnan(y0) || std::isnan(y1)) return std::numeric_limits<double>::quiet_NaN(); // lifespan 1, not "no change"
+    // docs/algorithms.md §1.3: tau = (max(0, y1) + f) / (max(0, y0) + f), never divided by E(t0) itself.
     const double a = std::max(0.0, y0) + floor, b = std::max(0.0, y1) + floor;
     if (!(a > 0.0) || !std::isfinite(a) || !std::isfinite(b)) return std::isfinite(a) && std::isfinite(b) ? 0.0 : HUGE_VAL;
     return std::abs(b / a - 1.0);
@@ -41,6 +43,7 @@ double coefficientChange(const std::vector<float> &a, const std::vector<float> &
         a2 += double(a[i]) * double(a[i]);
     }
     const double denom = std::sqrt(a2) + floor;
+    if (!std::isfinite(d2) || !std::isfinite(denom)) return std::numeric_limits<double>::quiet_NaN(); // lifespan 1
     return denom > 0.0 ? std::sqrt(d2) / denom : 0.0;
 }
 

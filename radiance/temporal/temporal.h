@@ -56,11 +56,12 @@ TemporalPlan planTemporal(TemporalMode requested, bool lightingChanges, int fram
 
 /// |tau - 1| of a record from its luminance now (y0) and predicted for the next frame (y1), with the floor
 /// of docs/algorithms.md §1.3: tau = (y1 + floor)/(y0 + floor). Both dark: 0 (no change). Never NaN or Inf
-/// for finite, non-negative inputs and floor > 0.
+/// for finite, non-negative inputs and floor > 0; a NaN input gives NaN and an infinite one Inf (lifespan 1).
 double temporalChange(double y0, double y1, double floor);
 
 /// The relative L2 change ||b - a|| / (||a|| + floor) of two coefficient vectors (same length): TauKind::L2,
-/// by Parseval the relative L2 change of the band-limited radiance (docs/algorithms.md §1.7).
+/// by Parseval the relative L2 change of the band-limited radiance (docs/algorithms.md §1.7). A NaN or Inf
+/// coefficient gives NaN (lifespan 1).
 double coefficientChange(const std::vector<float> &a, const std::vector<float> &b, double floor);
 
 /// Gautron et al. 2007's lifespan n = clamp(floor(a^t / |tau - 1|), 1, delta_t_max) (docs/algorithms.md §1.2),

@@ -33,6 +33,7 @@ namespace trc::test {
 /// One frame of a temporal sequence as the tests see it.
 struct SequenceFrame {
     Image image;
+    uint64_t invalidSamples = 0; ///< NaN or Inf pixel samples (FrameResult::invalidSamples)
     TemporalFrameStats stats;
     std::vector<RecordLife> lives;
 };
@@ -52,7 +53,7 @@ inline std::vector<SequenceFrame> renderTemporal(const Scene &scene, bool radian
     TemporalJob job{first, last, rs, cs, ts, tp.mode, tp.neverExpire, e.lightsMove(), true};
     std::vector<SequenceFrame> out;
     renderTemporalSequence(accel, plan, job, [&](int, const FrameResult &r, const TemporalFrameStats &s, const std::vector<RecordLife> &l) {
-        out.push_back({r.image, s, l});
+        out.push_back({r.image, r.invalidSamples, s, l});
     });
     return out;
 }

@@ -11,6 +11,7 @@
 #include "radiance/glossy/radiance_cache.h"
 #include "radiance/glossy/radiance_gather.h"
 #include "core/sh/sh_basis.h"
+#include "core/sh/sh_projection.h"
 #include "tests/support/cache_render.h"
 #include "tests/support/gradient_scene.h"
 #include "tests/support/render_util.h"
@@ -19,6 +20,7 @@
 #include <catch2/catch.hpp>
 
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -169,6 +171,23 @@ TEST_CASE("a radiance record whose gather ray hits at distance 0 has finite coef
     CHECK(nonFinite == 0);
 }
 
+TEST_CASE("a radiance record with NaN or Inf gradients: the lookup drops the gradient term instead of letting it through", "[radiance][gradients][nan]") {
+    // docs/algorithms.md §2.4: the translational term is used only where the record's irradiance with it is finite and >= 0.
+    const int order = 4;
+    const Frame frame(Vector3f(0.1f, 0.2f, 1.0f).normalized());
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+        RadianceRecord r = syntheticRecord(frame, order, 8, [](const Vector3f &d) { return Color3f::Constant(1.0f + d.x()); });
+        std::fill(r.gradS.begin(), r.gradS.end(), bad);
+        const RadianceCache cache = singleRecordCache(r);
+        std::vector<float> local(size_t(order * order) * 3), scratch(local.size());
+        ShRotationCounters counters;
+        const RadianceInterpolation in = cache.interpolate(r.p + 0.1f * frame.s, frame, order, local.data(), scratch.data(), counters);
+        REQUIRE(in.records == 1);
+        INFO("gradient " << bad << ": first coefficients " << local[0] << ", " << local[1] << ", " << local[2]);
+        for (size_t i = 0; i < local.size(); ++i) CHECK(local[i] == Approx(r.lambda[i]).epsilon(1e-6).margin(1e-7)); // its own coefficients
+    }
+}
+
 TEST_CASE("radiance lookups are rotation-consistent: a record seen from a rotated frame equals the record rotated directly", "[radiance][rotation]") {
     const Scene scene = parseScene(test::gradientScene(true), "gradients.json");
     Accel accel(scene);
@@ -192,6 +211,104 @@ TEST_CASE("radiance lookups are rotation-consistent: a record seen from a rotate
             REQUIRE(direct.maxCoeff() > 0.0f);
             CHECK((viaCache - direct).abs().maxCoeff() <= 2e-5f * direct.maxCoeff());
         }
+}
+
+namespace {
+
+/// Records about the query point p = 0 (normal +z within 6 degrees, radius 1) with random coefficients, l = 0 large
+/// enough that no gradient term is ever dropped: `same` of them in the query frame F itself, then `other` in
+/// frames tilted and spun away from it, at different positions, all with per-coefficient gradients.
+std::vector<RadianceRecord> recordsAround(const Frame &F, int order, int same, int other) {
+    PCG32 rng(21, 8);
+    const int count = order * order * 3;
+    std::vector<RadianceRecord> out;
+    for (int k = 0; k < same + other; ++k) {
+        RadianceRecord r;
+        if (k < same) {
+            r.frame = F;
+        } else {
+            const Vector3f axis(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, 0.0f);
+            const Normal3f n = (Eigen::AngleAxisf(0.1f * rng.nextFloat(), axis.normalized()) * F.n).normalized();
+            const Frame base(n);
+            const Eigen::AngleAxisf spin(6.28f * rng.nextFloat(), n);
+            r.frame = Frame(spin * base.s, spin * base.t, n);
+        }
+        r.n = r.frame.n;
+        r.p = Point3f(0.6f * (rng.nextFloat() - 0.5f), 0.6f * (rng.nextFloat() - 0.5f), 0.0f);
+        r.order = order;
+        r.radius = r.unclampedRadius = r.rMax = 1.0f;
+        for (int i = 0; i < count; ++i) {
+            r.lambda.push_back(i < 3 ? 2.0f + rng.nextFloat() : 0.6f * (rng.nextFloat() - 0.5f));
+            r.gradS.push_back(0.4f * (rng.nextFloat() - 0.5f));
+            r.gradT.push_back(0.4f * (rng.nextFloat() - 0.5f));
+        }
+        out.push_back(r);
+    }
+    return out;
+}
+
+/// Brute force of Krivanek et al. 2005 eq. 11 over every record (no octree): each usable record's coefficients with
+/// its gradient term, lambda + ds dL/ds + dt dL/dt, rotated into F by projecting the function they describe onto F's
+/// basis with a sphere quadrature exact to band 2 (order - 1) (no SH rotation code), weighted by the cache's weight.
+std::vector<double> bruteForceLookup(const RadianceCache &cache, const Point3f &p, const Frame &F, int order) {
+    const int n2 = order * order;
+    const ShSampleSet q = sphereQuadrature(order + 1, 2 * order + 1);
+    std::vector<double> sum(size_t(n2) * 3, 0.0);
+    double weightSum = 0.0;
+    for (const RadianceRecord &r : cache.records()) {
+        const double w = cache.weight(p, F.n, r);
+        if (!(w > 0.0)) continue;
+        const double ds = r.frame.s.dot(p - r.p), dt = r.frame.t.dot(p - r.p);
+        std::vector<double> x(r.lambda.size());
+        for (size_t i = 0; i < x.size(); ++i) x[i] = double(r.lambda[i]) + ds * double(r.gradS[i]) + dt * double(r.gradT[i]);
+        REQUIRE((impliedIrradiance(std::vector<float>(x.begin(), x.end()).data(), order) > 0.0f).all()); // no gradient drop
+        for (size_t d = 0; d < q.dirs.size(); ++d) {
+            const Eigen::Vector3d &wd = q.dirs[d];
+            const Eigen::Vector3d inRecord(r.frame.s.cast<double>().dot(wd), r.frame.t.cast<double>().dot(wd), r.frame.n.cast<double>().dot(wd));
+            const Eigen::Vector3d inF(F.s.cast<double>().dot(wd), F.t.cast<double>().dot(wd), F.n.cast<double>().dot(wd));
+            const std::vector<double> yr = shEvalBasis<double>(order - 1, inRecord), yf = shEvalBasis<double>(order - 1, inF);
+            for (int c = 0; c < 3; ++c) {
+                double L = 0.0;
+                for (int i = 0; i < n2; ++i) L += x[size_t(i) * 3 + c] * yr[size_t(i)];
+                for (int j = 0; j < n2; ++j) sum[size_t(j) * 3 + c] += w * q.weights[d] * L * yf[size_t(j)];
+            }
+        }
+        weightSum += w;
+    }
+    for (double &v : sum) v /= weightSum;
+    return sum;
+}
+
+} // namespace
+
+TEST_CASE("radiance lookups summing many records in many frames, with gradients, equal a brute-force sum rotated by projection", "[radiance][rotation][interpolation]") {
+    // Krivanek et al. 2005 eq. 11 (docs/algorithms.md §2.4): the sum in F itself while every record has F, in world
+    // space from the first that does not (the local part so far rotated there), rotated once into F at the end.
+    const int order = 5;
+    const Frame F(Vector3f(1, 0, 0), Vector3f(0, 1, 0), Vector3f(0, 0, 1));
+    const Point3f p(0.05f, -0.03f, 0.0f);
+    const struct {
+        int same, other;
+        uint64_t rotations; // 0: all in F; 1: none in F (world sum, one rotation); 2: F's records first, then the switch
+    } cases[] = {{4, 0, 0}, {0, 8, 1}, {3, 8, 2}};
+    for (const auto &c : cases) {
+        RadianceCache cache(Eigen::AlignedBox3f(Point3f(-10, -10, -10), Point3f(10, 10, 10)), CacheSettings());
+        for (const RadianceRecord &r : recordsAround(F, order, c.same, c.other)) cache.insert(r, false);
+        std::vector<float> local(size_t(order * order) * 3), scratch(local.size());
+        ShRotationCounters counters;
+        const RadianceInterpolation in = cache.interpolate(p, F, order, local.data(), scratch.data(), counters);
+        const std::vector<double> brute = bruteForceLookup(cache, p, F, order);
+        double worst = 0.0, scale = 0.0;
+        for (size_t i = 0; i < brute.size(); ++i) {
+            worst = std::max(worst, std::abs(double(local[i]) - brute[i]));
+            scale = std::max(scale, std::abs(brute[i]));
+        }
+        INFO(c.same << " records in F, " << c.other << " in other frames: " << in.records << " used, " << counters.rotations
+                    << " rotations; worst coefficient difference " << worst << " of " << scale);
+        CHECK(in.records == c.same + c.other);
+        CHECK(counters.rotations == c.rotations);
+        CHECK(worst <= 2e-5 * scale);
+    }
 }
 
 TEST_CASE("radiance records in a uniform white environment give each BRDF's directional albedo within the band-limit bound", "[radiance][furnace]") {

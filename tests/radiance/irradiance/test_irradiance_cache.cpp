@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -83,6 +84,26 @@ TEST_CASE("a record of radius 0 covers nothing: both weights are 0 on and off th
     for (const Point3f &p : {r.p, Point3f(0.5f, 0, 0)}) {
         const float kappaMax = weightKappaMax(p, r.n, r, 1.0f), ward = weightWard(p, r.n, r, 0.5f);
         INFO("query at " << p.transpose() << ": kappa-max weight " << kappaMax << ", Ward weight " << ward);
+        CHECK(kappaMax == 0.0f);
+        CHECK(ward == 0.0f);
+    }
+}
+
+TEST_CASE("a NaN distance ratio or normal gives both weights 0, never Ward's cap of 1e6", "[irradiance][weights][nan]") {
+    // docs/algorithms.md §5.2, §5.3: a NaN query point, record position, radius (Inf / Inf) or normal is no evidence that
+    // the query sits on the record; the record is not used (value <= 0), and nothing NaN reaches the weight sum.
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const IrradianceRecord r = recordAt(Point3f(0, 0, 0), Normal3f(0, 0, 1), 1.0f);
+    const IrradianceRecord farInf = recordAt(Point3f(inf, 0, 0), Normal3f(0, 0, 1), inf); // |p - p_i| / R_i = Inf / Inf
+    const IrradianceRecord badNormal = recordAt(Point3f(0, 0, 0), Normal3f(nan, 0, 1), 1.0f);
+    const struct {
+        const char *what;
+        Point3f p;
+        const IrradianceRecord &record;
+    } cases[] = {{"NaN query point", Point3f(nan, 0, 0), r}, {"Inf / Inf distance ratio", Point3f(1, 0, 0), farInf}, {"NaN record normal", r.p, badNormal}};
+    for (const auto &c : cases) {
+        const float kappaMax = weightKappaMax(c.p, Normal3f(0, 0, 1), c.record, 1.0f), ward = weightWard(c.p, Normal3f(0, 0, 1), c.record, 0.5f);
+        INFO(c.what << ": kappa-max weight " << kappaMax << ", Ward weight " << ward);
         CHECK(kappaMax == 0.0f);
         CHECK(ward == 0.0f);
     }

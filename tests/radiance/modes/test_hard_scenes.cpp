@@ -1,6 +1,7 @@
 // The hard-scene suite (scenes/hard/): every frame of every scene renders in
 // pt, diffuse and radiance mode, and the animated ones in every temporal mode,
-// with finite, non-negative pixels, no invalid sample and sane statistics; the
+// with finite, non-negative pixels, no invalid (NaN or Inf) sample, no record
+// rejected for a non-finite value (every test checks both) and sane statistics; the
 // black scene is exactly black; no light leaks through the thin gap; a light
 // that enters late and a sudden motion after a static stretch show within
 // delta_t_max frames; the same scene at 1e-3 and 1e4 units gives the same image.
@@ -12,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <limits>
 
 using namespace trc;
 
@@ -20,12 +22,26 @@ namespace {
 enum class Mode { Pt, Diffuse, Radiance };
 const char *name(Mode m) { return m == Mode::Pt ? "pt" : m == Mode::Diffuse ? "diffuse" : "radiance"; }
 
+/// Every test of the suite renders through these: each frame it renders must have no NaN or Inf sample and
+/// no record rejected for a non-finite value (pt makes no records).
+void checkCaught(uint64_t invalidSamples, const CacheFrameStats &stats) {
+    CHECK(invalidSamples == 0);
+    CHECK(stats.rejectedRecords == 0);
+}
+
 FrameResult renderMode(const Scene &scene, Mode mode, int frame, int size, int spp) {
     const RenderSettings rs = test::smallSettings(size, size, spp, 3);
-    if (mode != Mode::Pt) return test::renderCacheMode(scene, mode == Mode::Radiance, frame, rs);
-    RenderThreads threads(2);
-    Accel accel(scene);
-    return renderFrame(accel, frame, rs, nullptr);
+    CacheFrameStats stats;
+    FrameResult fr;
+    if (mode == Mode::Pt) {
+        RenderThreads threads(2);
+        Accel accel(scene);
+        fr = renderFrame(accel, frame, rs, nullptr);
+    } else {
+        fr = test::renderCacheMode(scene, mode == Mode::Radiance, frame, rs, {}, 2, nullptr, &stats);
+    }
+    checkCaught(fr.invalidSamples, stats);
+    return fr;
 }
 
 double meanLuminance(const Image &im) {
@@ -53,19 +69,26 @@ constexpr TemporalMode kTemporalModes[] = {TemporalMode::Lifespan, TemporalMode:
 std::vector<test::SequenceFrame> sequence(const Scene &scene, bool radiance, TemporalMode mode, int size, int spp, int maxLifespan = 20) {
     TemporalSettings ts;
     ts.maxLifespan = maxLifespan;
-    return test::renderTemporal(scene, radiance, 0, scene.frames - 1, test::smallSettings(size, size, spp, 3), mode, 2, ts);
+    std::vector<test::SequenceFrame> frames = test::renderTemporal(scene, radiance, 0, scene.frames - 1, test::smallSettings(size, size, spp, 3), mode, 2, ts);
+    for (const test::SequenceFrame &f : frames) checkCaught(f.invalidSamples, f.stats.cache);
+    return frames;
 }
 
 /// Every frame of a scene with per-frame caching (--temporal off).
 std::vector<Image> perFrame(const Scene &scene, bool radiance, const RenderSettings &rs) {
     std::vector<Image> out;
-    for (int f = 0; f < scene.frames; ++f) out.push_back(test::renderCacheMode(scene, radiance, f, rs).image);
+    for (int f = 0; f < scene.frames; ++f) {
+        CacheFrameStats stats;
+        const FrameResult fr = test::renderCacheMode(scene, radiance, f, rs, {}, 2, nullptr, &stats);
+        checkCaught(fr.invalidSamples, stats);
+        out.push_back(fr.image);
+    }
     return out;
 }
 
 } // namespace
 
-TEST_CASE("hard scenes: finite, non-negative pixels in pt, diffuse and radiance mode on every frame", "[hard]") {
+TEST_CASE("hard scenes: finite, non-negative pixels, no invalid sample and no rejected record in pt, diffuse and radiance mode on every frame", "[hard]") {
     const std::vector<Scene> scenes = hardScenes();
     CHECK(scenes.size() >= 8);
     for (const Scene &scene : scenes)
@@ -73,12 +96,11 @@ TEST_CASE("hard scenes: finite, non-negative pixels in pt, diffuse and radiance 
             for (Mode mode : {Mode::Pt, Mode::Diffuse, Mode::Radiance}) {
                 INFO(scene.name << " frame " << frame << " " << name(mode));
                 const FrameResult fr = renderMode(scene, mode, frame, 20, 2);
-                CHECK(fr.invalidSamples == 0);
                 CHECK(finiteNonNegative(fr.image));
             }
 }
 
-TEST_CASE("hard scenes: the animated ones in every temporal mode give finite pixels and lifespans within [1, delta_t_max]", "[hard][temporal]") {
+TEST_CASE("hard scenes: the animated ones in every temporal mode give finite pixels, no invalid sample, no rejected record and lifespans within [1, delta_t_max]", "[hard][temporal]") {
     size_t animated = 0;
     for (const Scene &scene : hardScenes()) {
         if (scene.frames == 1) continue;
@@ -98,6 +120,44 @@ TEST_CASE("hard scenes: the animated ones in every temporal mode give finite pix
             }
     }
     CHECK(animated >= 3);
+}
+
+TEST_CASE("hard scenes: a NaN or Inf light: every record gathered is rejected and counted, none inserted, and the samples are counted invalid", "[hard][nan]") {
+    // Inside a closed box every wall point sees the light, so every gather is NaN or Inf and is rejected; nothing is
+    // ever inserted, so no pixel is ever covered and each of the 16 x 16 pixels is gathered exactly once over the
+    // placement passes (docs/algorithms.md §6.3). The image stays finite.
+    constexpr int kSize = 16, kPixels = kSize * kSize;
+    const RenderSettings rs = test::smallSettings(kSize, kSize, 2, 3);
+    const std::string box = R"({"camera": {"keys": [{"eye": [0, 0, 0.5], "target": [0, 0, -1]}]},
+      "materials": {"d": {"type": "diffuse", "albedo": [0.7, 0.7, 0.7]}},
+      "objects": [
+        {"name": "floor", "quad": {"origin": [-1, -1, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2]}, "material": "d"},
+        {"name": "ceiling", "quad": {"origin": [-1, 1, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0]}, "material": "d"},
+        {"name": "back", "quad": {"origin": [-1, -1, -1], "edge_u": [0, 2, 0], "edge_v": [2, 0, 0]}, "material": "d"},
+        {"name": "front", "quad": {"origin": [-1, -1, 1], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0]}, "material": "d"},
+        {"name": "left", "quad": {"origin": [-1, -1, -1], "edge_u": [0, 0, 2], "edge_v": [0, 2, 0]}, "material": "d"},
+        {"name": "right", "quad": {"origin": [1, -1, -1], "edge_u": [0, 2, 0], "edge_v": [0, 0, 2]}, "material": "d"}],
+      "lights": [{"type": "point", "position": [0.3, 0.5, 0], "intensity": [1, 1, 1]}]})";
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+        Scene scene = parseScene(box, "box.json");
+        scene.lights[0].intensity = Color3f::Constant(bad);
+        for (bool radiance : {false, true}) {
+            INFO("light intensity " << bad << (radiance ? ", radiance mode" : ", diffuse mode"));
+            CacheFrameStats stats;
+            const FrameResult fr = test::renderCacheMode(scene, radiance, 0, rs, {}, 2, nullptr, &stats);
+            CHECK(stats.rejectedRecords == uint64_t(kPixels));
+            CHECK(stats.recordsCreated + stats.radianceRecordsCreated == 0);
+            CHECK(fr.invalidSamples > 0);
+            CHECK(finiteNonNegative(fr.image));
+        }
+        for (TemporalMode mode : kTemporalModes)
+            for (const test::SequenceFrame &f : test::renderTemporal(scene, false, 0, 1, rs, mode)) {
+                INFO("light intensity " << bad << ", " << temporalModeNames().name(mode));
+                CHECK(f.stats.cache.rejectedRecords == uint64_t(kPixels));
+                CHECK(f.stats.alive == 0);
+                CHECK(f.invalidSamples > 0);
+            }
+    }
 }
 
 TEST_CASE("hard scenes: a scene without emission is exactly black", "[hard]") {

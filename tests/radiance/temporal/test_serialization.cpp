@@ -20,7 +20,7 @@ static_assert(sizeof(CacheLookups) == 4 * 8, "a new CacheLookups field: write, r
 static_assert(sizeof(ShRotationCounters) == 2 * 8, "a new ShRotationCounters field: write, read and compare it");
 static_assert(sizeof(RadianceRecordTimes) == 2 * 8, "a new RadianceRecordTimes field: write, read and compare it");
 static_assert(sizeof(LookupCounters) == 2 * sizeof(CacheLookups) + sizeof(ShRotationCounters) + 4 * 8, "a new LookupCounters field");
-static_assert(sizeof(CacheFrameStats) == 4 * 8 + sizeof(LookupCounters) + sizeof(RadianceRecordTimes) + 4 * 8 + sizeof(RayCounters),
+static_assert(sizeof(CacheFrameStats) == 5 * 8 + sizeof(LookupCounters) + sizeof(RadianceRecordTimes) + 4 * 8 + sizeof(RayCounters),
               "a new CacheFrameStats field: write, read and compare it");
 
 /// Distinct values, one a call: no two fields of a sample hold the same value, and none its default.
@@ -210,6 +210,7 @@ CacheFrameStats sample(Values &v, const CacheFrameStats *) {
     s.recordsCreated = v.next<uint64_t>();
     s.radianceRecordsCreated = v.next<uint64_t>();
     s.candidatesComputed = v.next<uint64_t>();
+    s.rejectedRecords = v.next<uint64_t>();
     s.lookups = sample(v, (const LookupCounters *)nullptr);
     s.radianceTimes = sample(v, (const RadianceRecordTimes *)nullptr);
     s.pixels = v.next<uint64_t>();
@@ -224,6 +225,7 @@ void checkSame(const CacheFrameStats &a, const CacheFrameStats &b) {
     CHECK(a.recordsCreated == b.recordsCreated);
     CHECK(a.radianceRecordsCreated == b.radianceRecordsCreated);
     CHECK(a.candidatesComputed == b.candidatesComputed);
+    CHECK(a.rejectedRecords == b.rejectedRecords);
     checkSame(a.lookups, b.lookups);
     checkSame(a.radianceTimes, b.radianceTimes);
     CHECK(a.pixels == b.pixels);

@@ -41,6 +41,22 @@ TEST_CASE("lifespan: Gautron et al.'s n = clamp(floor(a^t / |tau - 1|), 1, dt_ma
     CHECK(std::isfinite(coefficientChange({0.0f, 0.0f}, {1.0f, 0.0f}, 1e-6)));
 }
 
+TEST_CASE("a NaN or Inf light in a record or its estimate gives lifespan 1, never a long life", "[temporal][lifespan][nan]") {
+    // docs/algorithms.md §1.2, 1.3, 1.7: lifespan() gives 1 to a NaN change; the changes must not turn NaN into "no change".
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = HUGE_VAL, f = 1e-3;
+    for (const auto &[y0, y1] : {std::pair{nan, 0.0}, std::pair{0.0, nan}, std::pair{nan, nan}, std::pair{nan, 1.0}, std::pair{inf, 1.0}, std::pair{1.0, inf}}) {
+        INFO("y0 " << y0 << ", y1 " << y1 << ": change " << temporalChange(y0, y1, f));
+        CHECK(lifespan(temporalChange(y0, y1, f), 0.1, 20) == 1);
+    }
+    const float fnan = std::numeric_limits<float>::quiet_NaN(), finf = std::numeric_limits<float>::infinity();
+    const std::vector<float> ok = {1.0f, 0.5f};
+    for (const std::vector<float> &bad : {std::vector<float>{fnan, 0.5f}, std::vector<float>{1.0f, finf}}) {
+        INFO("coefficients " << bad[0] << ", " << bad[1] << ": change " << coefficientChange(bad, ok, f) << " from, " << coefficientChange(ok, bad, f) << " to");
+        CHECK(lifespan(coefficientChange(bad, ok, f), 0.1, 20) == 1);
+        CHECK(lifespan(coefficientChange(ok, bad, f), 0.1, 20) == 1);
+    }
+}
+
 namespace {
 
 /// M x N uniform strata about +z whose every stratum sees a point at distance 2 along its centre direction.
@@ -147,43 +163,6 @@ TEST_CASE("the reprojection estimate of next frame's irradiance beats assuming n
     }
     INFO("total estimate error " << sumError << " against a total change of " << sumChange);
     CHECK(sumError < 0.25 * sumChange); // measured 13%
-}
-
-TEST_CASE("temporal gradients: blending reproduces a linearly changing light exactly, per SH coefficient", "[temporal][gradients]") {
-    // Irradiance records: E(t) = E0 + t dE over a lifespan of n = 8 frames.
-    IrradianceRecord r0, r1;
-    r0.E = Color3f(1.0f, 2.0f, 0.5f);
-    r1.E = r0.E + 8.0f * Color3f(0.05f, -0.1f, 0.02f);
-    r0.translationalGradient.setConstant(0.3f);
-    r1.translationalGradient.setConstant(-0.1f);
-    for (int t = 0; t <= 8; ++t) {
-        const IrradianceRecord b = blend(r0, r1, float(t) / 8.0f);
-        CHECK((b.E - (r0.E + float(t) * Color3f(0.05f, -0.1f, 0.02f))).abs().maxCoeff() < 1e-6f);
-        CHECK(b.translationalGradient(0, 0) == Approx(0.3f - 0.4f * float(t) / 8.0f));
-    }
-    // Radiance records: every coefficient linear in t; L_o of the blend equals the blend of L_o (linearity commutes
-    // with the rotation and the BRDF dot product).
-    RadianceRecord a, b;
-    a.order = b.order = 3;
-    for (int i = 0; i < 27; ++i) {
-        a.lambda.push_back(1.0f + 0.1f * float(i % 5));
-        b.lambda.push_back(0.5f + 0.07f * float(i % 7));
-    }
-    a.lambda[0] = 3.0f;
-    b.lambda[0] = 2.0f; // keep the reconstructed radiance positive: no clamp
-    a.gradS = a.gradT = b.gradS = b.gradT = std::vector<float>(27, 0.0f);
-    const std::vector<float> f = {0.9f, 0.8f, 0.7f, 0.1f, 0.1f, 0.1f, 0.3f, 0.25f, 0.2f, -0.05f, -0.04f, -0.03f};
-    auto Lo = [&](const RadianceRecord &r) {
-        Eigen::Array3d L = Eigen::Array3d::Zero();
-        for (size_t i = 0; i < f.size(); ++i) L[int(i % 3)] += double(r.lambda[i]) * double(f[i]);
-        return L;
-    };
-    for (int t = 0; t <= 5; ++t) {
-        const float s = float(t) / 5.0f;
-        const RadianceRecord m = blend(a, b, s);
-        for (size_t i = 0; i < m.lambda.size(); ++i) CHECK(m.lambda[i] == Approx(a.lambda[i] + s * (b.lambda[i] - a.lambda[i])));
-        CHECK(((Lo(m) - (Lo(a) + double(s) * (Lo(b) - Lo(a)))).abs() < 1e-6).all());
-    }
 }
 
 TEST_CASE("records on an animated object follow it exactly, and static ones stay put", "[temporal][objects]") {

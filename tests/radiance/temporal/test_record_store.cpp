@@ -212,6 +212,25 @@ TEST_CASE("a replacement gathered with a NaN or Inf light is rejected and counte
     }
 }
 
+TEST_CASE("a reprojection estimate that is not finite (a light gone NaN at t + 1) is not kept: lifespan 1, and extrapolation shades the born value", "[temporal][nan]") {
+    const CameraKey view{0.0f, Point3f(0, 3, 3), Point3f(0, 0, 0), Vector3f(0, 1, 0)};
+    Step now(parseScene(test::gradientScene(false), "gradients.json"), view, 1);
+    now.job.lightsMove = true; // the estimate re-shades its hits' direct light with frame t + 1's lights
+    Scene nanLight = parseScene(test::gradientScene(false), "gradients.json");
+    nanLight.lights[0].intensity = Color3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    const Step next(std::move(nanLight), view, 2);
+    Store<IrradianceRecord> store = oneRecordAt(Point3f(0.1f, 0, 0.2f));
+    TemporalFrameStats stats;
+    store.expire(now.at(1), stats); // the replacement, born at 1 with its gather trace
+    REQUIRE(store.records.size() == 2);
+    const StepContext then = next.at(2);
+    store.estimate(now.at(1), &then, stats);
+    const Persistent<IrradianceRecord> &r = store.records[1];
+    CHECK(r.n == 1);
+    CHECK_FALSE(r.estimate.has_value());
+    CHECK(finiteValue(store.valueAt(now.scene, r, 1, TemporalMode::Extrapolated)));
+}
+
 TEST_CASE("a record at the camera's eye is not still seen: it is dropped at the end of its life, not replaced", "[temporal][eye]") {
     // The eye at the origin looks down -z over a floor at y = -1; a record 1e-30 in front of it is inside the image,
     // but |p - eye| underflows to 0 (the direction to it would be 0/0). Nothing hides the control, 2 m away.

@@ -11,6 +11,7 @@
 #include "radiance/glossy/radiance_cache.h"
 #include "radiance/glossy/radiance_gather.h"
 #include "core/sh/sh_basis.h"
+#include "core/sh/gauss_legendre.h"
 #include "core/sh/sh_projection.h"
 #include "tests/support/cache_render.h"
 #include "tests/support/gradient_scene.h"
@@ -311,11 +312,33 @@ TEST_CASE("radiance lookups summing many records in many frames, with gradients,
     }
 }
 
+namespace {
+
+/// ||L - P_n L|| for L = 1 on the upper hemisphere and 0 below (a record's white environment): by Parseval
+/// ||L||^2 = 2 pi less the energy of bands l < n, whose only coefficients are c_l0 = 2 pi int_0^1 Y_l0(mu) d mu
+/// (Gauss-Legendre on [0, 1], exact for the polynomial Y_l0).
+double hemisphereResidual(int order) {
+    std::vector<double> x, w;
+    gaussLegendre(order, x, w);
+    std::vector<double> c(size_t(order), 0.0);
+    for (size_t i = 0; i < x.size(); ++i) {
+        const double mu = 0.5 * (x[i] + 1.0);
+        const std::vector<double> y = shEvalBasis<double>(order - 1, Eigen::Vector3d(std::sqrt(1.0 - mu * mu), 0.0, mu));
+        for (int l = 0; l < order; ++l) c[size_t(l)] += 2.0 * M_PI * 0.5 * w[i] * y[size_t(shIndex(l, 0))];
+    }
+    double energy = 0.0;
+    for (double v : c) energy += v * v;
+    return std::sqrt(2.0 * M_PI - energy);
+}
+
+} // namespace
+
 TEST_CASE("radiance records in a uniform white environment give each BRDF's directional albedo within the band-limit bound", "[radiance][furnace]") {
     const int order = 10;
     const Frame frame(Vector3f(0.2f, -0.3f, 0.9f).normalized());
     const RadianceRecord r = syntheticRecord(frame, order, 64, [](const Vector3f &) { return Color3f(1.0f, 1.0f, 1.0f); });
     const RadianceCache cache = singleRecordCache(r);
+    const double residual = hemisphereResidual(order);
     for (const std::shared_ptr<Bsdf> &bsdf : {std::shared_ptr<Bsdf>(std::make_shared<Diffuse>(Color3f(0.8f, 0.5f, 0.2f))), phong(4.0f), phong(12.0f), ggx(0.5f)}) {
         const BrdfShTable table = buildBrdfShTable(*bsdf, order);
         for (double thetaDeg : {0.0, 30.0, 60.0, 80.0}) {
@@ -333,12 +356,14 @@ TEST_CASE("radiance records in a uniform white environment give each BRDF's dire
                     normG2 += g * g * dw;
                 }
             const Color3f L = cachedOutgoing(cache, table, r.p, frame, frame.toWorld(woLocal));
-            // |sum lambda f - int L g| <= ||L - P_n L|| ||g - P_n g|| <= ||L|| e_n ||g||, ||L|| = sqrt(2 pi) for L = 1.
+            // |sum lambda f - int L g| <= ||L - P_n L|| ||g - P_n g|| = ||L - P_n L|| e_n ||g|| (docs/algorithms.md §2.6).
             const Eigen::Array3d e = bandLimitError(table, order, t);
             for (int c = 0; c < 3; ++c) {
-                const double bound = std::sqrt(2.0 * M_PI) * e[c] * std::sqrt(normG2[c]) + 2e-3; // + the strata's quadrature error
-                INFO("theta_o " << thetaDeg << " channel " << c << ": L_o " << L[c] << ", albedo " << albedo[c] << ", bound " << bound);
+                const double truncation = residual * e[c] * std::sqrt(normG2[c]), bound = truncation + 2e-3; // + the strata's quadrature error
+                INFO("theta_o " << thetaDeg << " channel " << c << ": L_o " << L[c] << ", albedo " << albedo[c] << ", bound " << bound << " (||L - P_n L|| "
+                                << residual << " of ||L|| " << std::sqrt(2.0 * M_PI) << ")");
                 CHECK(std::abs(L[c] - albedo[c]) <= bound);
+                CHECK(bound < albedo[c]); // below the value it bounds: a lookup that returned 0 would fail
             }
         }
     }
@@ -362,27 +387,38 @@ TEST_CASE("a radiance record reproduces brute-force integration of its own gathe
     const RadianceRecord r = radianceRecordFromStrata(h, borders, frame, at, g, sceneExtent(accel));
     const RadianceCache cache = singleRecordCache(r);
     const double w = 2.0 * M_PI / double(h.M * h.N);
+    // ||L - P_n L|| on the strata: the gathered radiance less the record's own band-limited reconstruction there.
+    Eigen::Array3d residual2 = Eigen::Array3d::Zero(), normL2 = Eigen::Array3d::Zero();
+    for (size_t i = 0; i < h.dirs.size(); ++i) {
+        const std::vector<double> y = shEvalBasis<double>(order - 1, h.dirs[i].cast<double>());
+        for (int c = 0; c < 3; ++c) {
+            double reconstructed = 0.0;
+            for (int k = 0; k < order * order; ++k) reconstructed += double(r.lambda[size_t(k) * 3 + c]) * y[size_t(k)];
+            residual2[c] += w * (double(h.radiance[i][c]) - reconstructed) * (double(h.radiance[i][c]) - reconstructed);
+            normL2[c] += w * double(h.radiance[i][c]) * double(h.radiance[i][c]);
+        }
+    }
     for (const std::shared_ptr<Bsdf> &bsdf : {phong(8.0f), phong(20.0f), ggx(0.3f)}) {
         const BrdfShTable table = buildBrdfShTable(*bsdf, order);
         for (double thetaDeg : {0.0, 35.0, 70.0})
             for (double phiDeg : {0.0, 120.0}) {
                 const double t = thetaDeg * M_PI / 180.0, ph = phiDeg * M_PI / 180.0;
                 const Vector3f woLocal(float(std::sin(t) * std::cos(ph)), float(std::sin(t) * std::sin(ph)), float(std::cos(t)));
-                Eigen::Array3d brute = Eigen::Array3d::Zero(), normL2 = Eigen::Array3d::Zero(), normG2 = Eigen::Array3d::Zero();
+                Eigen::Array3d brute = Eigen::Array3d::Zero(), normG2 = Eigen::Array3d::Zero();
                 for (size_t i = 0; i < h.dirs.size(); ++i) {
                     const Eigen::Array3d L = h.radiance[i].cast<double>(), gi = bsdf->eval(h.dirs[i], woLocal).cast<double>() * double(h.dirs[i].z());
                     brute += w * L * gi;
-                    normL2 += w * L * L;
                     normG2 += w * gi * gi;
                 }
                 const Color3f sh = cachedOutgoing(cache, table, r.p, frame, frame.toWorld(woLocal));
                 const Eigen::Array3d e = bandLimitError(table, order, t);
                 for (int c = 0; c < 3; ++c) {
-                    // Cauchy-Schwarz on the strata: |sum w L (P_n g - g)| <= ||L|| ||g - P_n g|| ~ ||L|| e_n ||g||.
-                    const double bound = std::sqrt(normL2[c]) * e[c] * std::sqrt(normG2[c]) * 1.1 + 1e-4 * brute[c];
+                    // Cauchy-Schwarz on the strata: |sum w (L - P_n L)(P_n g - g)| <= ||L - P_n L|| ||g - P_n g|| ~ ||L - P_n L|| e_n ||g||.
+                    const double bound = std::sqrt(residual2[c]) * e[c] * std::sqrt(normG2[c]) * 1.1 + 1e-4 * brute[c];
                     INFO("theta_o " << thetaDeg << " phi_o " << phiDeg << " channel " << c << ": SH " << sh[c] << ", brute force " << brute[c] << ", bound "
-                                    << bound << " (e_n " << e[c] << ")");
+                                    << bound << " (e_n " << e[c] << ", ||L - P_n L|| " << std::sqrt(residual2[c]) << " of ||L|| " << std::sqrt(normL2[c]) << ")");
                     CHECK(std::abs(double(sh[c]) - brute[c]) <= bound);
+                    CHECK(bound < brute[c]); // below the value it bounds: a lookup that returned 0 would fail
                 }
             }
     }

@@ -8,8 +8,8 @@ namespace trc {
 namespace {
 
 /// One store's part of a journal entry after pass 1 of frame t: the records made since the last entry (from
-/// index `since`), then what frame t changed in the older ones: the radii of those alive at t (neighbour
-/// clamping) and the successors of those whose life ended at t.
+/// index `since`), then what frame t changed in the older ones: the radii in force at t of those alive at t
+/// (neighbour clamping, from frame t on) and the successors of those whose life ended at t.
 template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, size_t since, int t) {
     w.put(uint64_t(store.records.size() - since));
     for (size_t i = since; i < store.records.size(); ++i) store.records[i].write(w);
@@ -21,15 +21,16 @@ template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, 
     w.put(uint64_t(touched.size()));
     for (uint32_t i : touched) {
         const Persistent<R> &p = store.records[i];
+        const typename Persistent<R>::Radii radii = p.radiiAt(t);
         w.put(i);
-        w.put(p.born.radius);
-        w.put(p.born.unclampedRadius);
+        w.put(radii.radius);
+        w.put(radii.unclampedRadius);
         w.put(int32_t(p.successor));
     }
 }
 
 /// Replays one store's part of an entry; refuses updates of records it does not hold and successors outside the store.
-template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t objects) {
+template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t objects, int t) {
     const size_t since = store.records.size();
     for (size_t n = in.count(1); n > 0; --n) store.records.push_back(Persistent<R>::read(in, objects));
     const size_t touched = in.count(16);
@@ -37,8 +38,8 @@ template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t
         const uint32_t i = in.get<uint32_t>();
         if (i >= since) in.fail("an update of record " + std::to_string(i) + " of " + std::to_string(since));
         Persistent<R> &p = store.records[i];
-        in.get(p.born.radius);
-        in.get(p.born.unclampedRadius);
+        const float radius = in.get<float>(), unclampedRadius = in.get<float>();
+        p.setRadii(t, radius, unclampedRadius);
         p.successor = in.get<int32_t>();
     }
     for (size_t i = 0; i < store.records.size(); ++i)
@@ -61,9 +62,9 @@ void writeTemporalJournal(TemporalState &state, int t, BinaryWriter &out) {
 void readTemporalJournal(BinaryReader &in, size_t objects, TemporalState &state) {
     state.sequence = std::make_shared<TemporalSequence>();
     while (!in.atEnd()) {
-        in.get<int32_t>(); // the frame, for readers of the file
-        readStoreEntry(in, state.sequence->irradiance, objects);
-        readStoreEntry(in, state.sequence->radiance, objects);
+        const int t = in.get<int32_t>(); // the frame whose radii the entry sets
+        readStoreEntry(in, state.sequence->irradiance, objects, t);
+        readStoreEntry(in, state.sequence->radiance, objects, t);
         for (size_t n = in.count(1); n > 0; --n) state.passOne.push_back(TemporalFrameStats::read(in));
     }
     state.journaled = {state.sequence->irradiance.records.size(), state.sequence->radiance.records.size(), state.passOne.size()};

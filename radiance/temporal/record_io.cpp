@@ -15,6 +15,12 @@ template <class R> void Persistent<R>::write(BinaryWriter &w) const {
     w.put(uint8_t(estimate.has_value()));
     if (estimate) estimate->write(w);
     w.put(int32_t(successor));
+    w.put(uint64_t(narrowed.size()));
+    for (const Radii &r : narrowed) {
+        w.put(int32_t(r.from));
+        w.put(r.radius);
+        w.put(r.unclampedRadius);
+    }
 }
 
 template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t objects) {
@@ -29,6 +35,14 @@ template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t ob
     if (p.n < 1) in.fail("a record with lifespan " + std::to_string(p.n));
     if (in.get<uint8_t>()) p.estimate = R::read(in);
     p.successor = in.get<int32_t>();
+    for (size_t k = in.count(12); k > 0; --k) {
+        Radii r;
+        r.from = in.get<int32_t>();
+        in.get(r.radius);
+        in.get(r.unclampedRadius);
+        if (r.from <= (p.narrowed.empty() ? p.t0 : p.narrowed.back().from)) in.fail("radii narrowed at frame " + std::to_string(r.from) + " out of order");
+        p.narrowed.push_back(r);
+    }
     return p;
 }
 

@@ -101,6 +101,9 @@ template <class R> Similarity Store<R>::toFrame(const Scene &scene, const Persis
 
 template <class R> R Store<R>::valueAt(const Scene &scene, const Persistent<R> &p, int t, TemporalMode mode) const {
     R v = p.born;
+    const typename Persistent<R>::Radii radii = p.radiiAt(t); // neighbour clamping up to frame t, not later
+    v.radius = radii.radius;
+    v.unclampedRadius = radii.unclampedRadius;
     if (mode == TemporalMode::Extrapolated && p.estimate) v = blend(p.born, *p.estimate, float(t - p.t0));
     if (mode == TemporalMode::Interpolated && p.successor >= 0) {
         const Persistent<R> &s = records[size_t(p.successor)];
@@ -193,8 +196,7 @@ void Store<R>::adopt(const StepContext &c, FrameCaches &caches, std::vector<Plac
     for (size_t id = 0; id < ids.size() && id < cacheRecords.size(); ++id) {
         Persistent<R> &p = records[ids[id]];
         const float scale = p.moves ? toFrame(scene, p, c.frame).scale : 1.0f;
-        p.born.radius = cacheRecords[id].radius / scale;
-        p.born.unclampedRadius = cacheRecords[id].unclampedRadius / scale;
+        p.setRadii(c.frame, cacheRecords[id].radius / scale, cacheRecords[id].unclampedRadius / scale);
     }
 }
 

@@ -34,7 +34,12 @@ struct StepContext {
 /// estimate) is expressed at its birth pose: a record on a moving object is carried to frame t by
 /// pose(t) * bornPose^-1.
 template <class R> struct Persistent {
-    R born;                     ///< as gathered at t0 (world space at t0)
+    /// A record's radius and unclamped radius (birth-pose lengths) from frame `from` on.
+    struct Radii {
+        int from = 0;
+        float radius = 0.0f, unclampedRadius = 0.0f;
+    };
+    R born;                     ///< as gathered at t0 (world space at t0), with the radii clamping gave it at t0
     RecordPlacement at;         ///< where it was gathered
     uint64_t pixel = 0;         ///< the pixel its first ancestor was placed at: its random stream
     bool moves = false;         ///< sits on an animated object and follows it
@@ -43,13 +48,34 @@ template <class R> struct Persistent {
     std::optional<R> estimate;  ///< the reprojection estimate of its value at t0 + 1
     int successor = -1;         ///< its replacement at t0 + n (index in the same store)
     GatherTrace trace;          ///< its gather, until the estimate is made
+    /// The radii neighbour clamping gave it at frames after t0, by frame: a clamping at frame t shrinks the record
+    /// for frames t on only, so pass 2 of interpolated shades each frame with the radii in force at that frame
+    /// (docs/algorithms.md §1.6).
+    std::vector<Radii> narrowed;
     bool aliveAt(int t) const { return t >= t0 && (n == kNever || t - t0 < n); }
     /// Its life ends at frame t: it is replaced there, or dropped.
     bool endsAt(int t) const { return n != kNever && t0 + n == t; }
+    /// Its radii in force at frame t >= t0.
+    Radii radiiAt(int t) const {
+        for (auto it = narrowed.rbegin(); it != narrowed.rend(); ++it)
+            if (it->from <= t) return *it;
+        return {t0, born.radius, born.unclampedRadius};
+    }
+    /// Its radii from frame t on, t at least every frame set before: at t0 those it is born with, later an entry
+    /// of `narrowed` where they differ from those in force.
+    void setRadii(int t, float radius, float unclampedRadius) {
+        if (t == t0) {
+            born.radius = radius;
+            born.unclampedRadius = unclampedRadius;
+        } else if (radiiAt(t).radius != radius || radiiAt(t).unclampedRadius != unclampedRadius) {
+            if (narrowed.empty() || narrowed.back().from != t) narrowed.push_back({t, radius, unclampedRadius});
+            else narrowed.back() = {t, radius, unclampedRadius};
+        }
+    }
 
     /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above but the trace (it lives only within
-    /// the birth frame), in order; read refuses an object not below `objects` and a lifespan below 1. The
-    /// successor is the store's to check.
+    /// the birth frame), in order; read refuses an object not below `objects`, a lifespan below 1 and radii
+    /// narrowed at frames not after t0 or not ascending. The successor is the store's to check.
     void write(BinaryWriter &w) const;
     static Persistent read(BinaryReader &in, size_t objects);
 };
@@ -72,7 +98,8 @@ public:
     void fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const;
     /// Counts the records alive at frame t and their lifespans.
     void census(int t, TemporalFrameStats &stats) const;
-    /// Adopts the records the frame's placement passes made; writes the radii neighbor clamping changed back.
+    /// Adopts the records the frame's placement passes made; records the radii neighbor clamping changed, from
+    /// frame t on.
     void adopt(const StepContext &c, FrameCaches &caches, std::vector<PlacedRecord> &placed, bool radianceKind, std::vector<size_t> &ids,
                TemporalFrameStats &stats);
     /// The lifespans of the records born at frame t, from the reprojection estimate of their light at t + 1

@@ -157,6 +157,7 @@ template <class R> Persistent<R> sample(Values &v, const Persistent<R> *) {
     p.n = v.next<int>();
     p.estimate = sample(v, (const R *)nullptr);
     p.successor = v.next<int>();
+    p.narrowed = {{p.t0 + 1, v.next<float>(), v.next<float>()}, {p.t0 + 3, v.next<float>(), v.next<float>()}};
     return p;
 }
 template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b) {
@@ -170,6 +171,12 @@ template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b
     REQUIRE(a.estimate.has_value() == b.estimate.has_value());
     if (a.estimate) checkSame(*a.estimate, *b.estimate);
     CHECK(a.successor == b.successor);
+    REQUIRE(a.narrowed.size() == b.narrowed.size());
+    for (size_t i = 0; i < a.narrowed.size(); ++i) {
+        CHECK(a.narrowed[i].from == b.narrowed[i].from);
+        CHECK(a.narrowed[i].radius == b.narrowed[i].radius);
+        CHECK(a.narrowed[i].unclampedRadius == b.narrowed[i].unclampedRadius);
+    }
 }
 
 ShRotationCounters sample(Values &v, const ShRotationCounters *) { return {v.next<uint64_t>(), v.next<double>()}; }
@@ -358,5 +365,10 @@ TEST_CASE("serialization: reads refuse what would crash a resumed render", "[ser
         Persistent<IrradianceRecord> p = sample(v, (const Persistent<IrradianceRecord> *)nullptr);
         p.n = 0;
         checkRefused(p, "a record with lifespan 0");
+    }
+    SECTION("radii narrowed at a frame not after the last") {
+        Persistent<IrradianceRecord> p = sample(v, (const Persistent<IrradianceRecord> *)nullptr);
+        p.narrowed[1].from = p.narrowed[0].from;
+        checkRefused(p, "radii narrowed at frame " + std::to_string(p.narrowed[0].from) + " out of order");
     }
 }

@@ -181,6 +181,25 @@ TEST_CASE("records on an animated object follow it exactly, and static ones stay
     CHECK(stayed > 0);
 }
 
+TEST_CASE("interpolated pass 2 shades each frame with the radii in force at that frame: no more fallbacks than lifespan", "[temporal][fallbacks]") {
+    // Both modes make the same records in pass 1; interpolated shades in pass 2, after neighbour clamping at later
+    // frames has shrunk some of them. A frame must see the radii it had (docs/algorithms.md §1.6), so its coverage,
+    // and the samples path traced for want of it, are those of lifespan's one pass.
+    const Scene scene = loadScene(test::sourcePath("scenes/flythrough.json"));
+    const RenderSettings rs = test::smallSettings(64, 64, 2, 3);
+    const auto lifespan = test::renderTemporal(scene, true, 0, 9, rs, TemporalMode::Lifespan);
+    const auto interpolated = test::renderTemporal(scene, true, 0, 9, rs, TemporalMode::Interpolated);
+    REQUIRE(lifespan.size() == interpolated.size());
+    auto fallbacks = [](const test::SequenceFrame &f) { return f.stats.cache.lookups.irradiance.fallbacks + f.stats.cache.lookups.radiance.fallbacks; };
+    uint64_t total = 0;
+    for (size_t f = 0; f < lifespan.size(); ++f) {
+        INFO("frame " << f << ": fallbacks interpolated " << fallbacks(interpolated[f]) << ", lifespan " << fallbacks(lifespan[f]));
+        CHECK(fallbacks(interpolated[f]) <= fallbacks(lifespan[f]));
+        total += fallbacks(lifespan[f]);
+    }
+    CHECK(total > 0); // the comparison sees fallbacks at all
+}
+
 TEST_CASE("every temporal mode is bit-identical with 1 and 2 threads", "[temporal][determinism]") {
     const Scene scene = loadScene(test::sourcePath("scenes/glossy-spheres.json"));
     const RenderSettings rs = test::smallSettings(32, 32, 1, 2);

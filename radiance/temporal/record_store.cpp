@@ -101,15 +101,15 @@ template <class R> Similarity Store<R>::toFrame(const Scene &scene, const Persis
 
 template <class R> R Store<R>::valueAt(const Scene &scene, const Persistent<R> &p, int t, TemporalMode mode) const {
     R v = p.born;
-    const typename Persistent<R>::Radii radii = p.radiiAt(t); // neighbour clamping up to frame t, not later
-    v.radius = radii.radius;
-    v.unclampedRadius = radii.unclampedRadius;
     if (mode == TemporalMode::Extrapolated && p.estimate) v = blend(p.born, *p.estimate, float(t - p.t0));
     if (mode == TemporalMode::Interpolated && p.successor >= 0) {
         const Persistent<R> &s = records[size_t(p.successor)];
         const R next = s.moves ? moved(s.born, p.bornPose * s.bornPose.inverse()) : s.born;
         v = blend(p.born, next, float(t - p.t0) / float(p.n));
     }
+    const typename Persistent<R>::Radii radii = p.radiiAt(t); // neighbour clamping up to frame t, not later (§1.6)
+    v.radius = radii.radius;
+    v.unclampedRadius = radii.unclampedRadius;
     return p.moves ? moved(v, toFrame(scene, p, t)) : v;
 }
 

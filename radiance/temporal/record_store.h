@@ -67,10 +67,12 @@ template <class R> struct Persistent {
         if (t == t0) {
             born.radius = radius;
             born.unclampedRadius = unclampedRadius;
-        } else if (radiiAt(t).radius != radius || radiiAt(t).unclampedRadius != unclampedRadius) {
-            if (narrowed.empty() || narrowed.back().from != t) narrowed.push_back({t, radius, unclampedRadius});
-            else narrowed.back() = {t, radius, unclampedRadius};
+            return;
         }
+        const Radii now = radiiAt(t);
+        if (now.radius == radius && now.unclampedRadius == unclampedRadius) return;
+        if (now.from == t) narrowed.back() = {t, radius, unclampedRadius};
+        else narrowed.push_back({t, radius, unclampedRadius});
     }
 
     /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above but the trace (it lives only within

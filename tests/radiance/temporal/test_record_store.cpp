@@ -194,6 +194,29 @@ TEST_CASE("valueAt: radiance records shade every coefficient's linear path exact
     checkValueAt<RadianceRecord>();
 }
 
+TEST_CASE("valueAt: a record shrunk by neighbour clamping at frame 4 has its birth radii before 4 and the new ones from 4 on, in every mode", "[temporal][valueAt][radii]") {
+    // docs/algorithms.md §1.6: pass 2 of interpolated shades frame 3 after pass 1 has clamped the record at frame 4.
+    const LinearPath l;
+    for (bool moves : {false, true}) {
+        const Scene scene = oneObject(moves);
+        Store<IrradianceRecord> store = chain<IrradianceRecord>(scene, l);
+        Persistent<IrradianceRecord> &r0 = store.records[0];
+        const float born = r0.born.radius, bornUnclamped = r0.born.unclampedRadius;
+        r0.setRadii(4, 0.1f, 0.2f);
+        r0.setRadii(4, 0.1f, 0.2f); // the same again: no second entry
+        CHECK(r0.narrowed.size() == 1);
+        for (TemporalMode mode : {TemporalMode::Lifespan, TemporalMode::Extrapolated, TemporalMode::Interpolated})
+            for (int t = 2; t <= 5; ++t) {
+                const float scale = scene.objects[0].track.eval(float(t)).scale / r0.bornPose.scale;
+                const IrradianceRecord v = store.valueAt(scene, r0, t, mode);
+                INFO((moves ? "moving, " : "static, ") << temporalModeNames().name(mode) << ", frame " << t << ": radius " << v.radius << ", unclamped "
+                                                       << v.unclampedRadius);
+                CHECK(close(v.radius, (t < 4 ? born : 0.1f) * scale));
+                CHECK(close(v.unclampedRadius, (t < 4 ? bornUnclamped : 0.2f) * scale));
+            }
+    }
+}
+
 TEST_CASE("a replacement gathered with a NaN or Inf light is rejected and counted: the old record's life ends without a successor", "[temporal][nan]") {
     const CameraKey view{0.0f, Point3f(0, 3, 3), Point3f(0, 0, 0), Vector3f(0, 1, 0)};
     for (float bad : {1.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {

@@ -18,6 +18,12 @@ template <class R> void Persistent<R>::write(BinaryWriter &w) const {
     view.write(w);
     w.put(uint8_t(end.has_value()));
     if (end) end->write(w);
+    w.put(uint64_t(narrowed.size()));
+    for (const Radii &r : narrowed) {
+        w.put(int32_t(r.from));
+        w.put(r.radius);
+        w.put(r.unclampedRadius);
+    }
 }
 
 template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t objects) {
@@ -34,6 +40,14 @@ template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t ob
     p.successor = in.get<int32_t>();
     p.view = RecordView::read(in);
     if (in.get<uint8_t>()) p.end = R::read(in);
+    for (size_t k = in.count(12); k > 0; --k) {
+        Radii r;
+        r.from = in.get<int32_t>();
+        in.get(r.radius);
+        in.get(r.unclampedRadius);
+        if (r.from <= (p.narrowed.empty() ? p.t0 : p.narrowed.back().from)) in.fail("radii narrowed at frame " + std::to_string(r.from) + " out of order");
+        p.narrowed.push_back(r);
+    }
     return p;
 }
 

@@ -20,7 +20,7 @@ static_assert(sizeof(CacheLookups) == 4 * 8, "a new CacheLookups field: write, r
 static_assert(sizeof(ShRotationCounters) == 2 * 8, "a new ShRotationCounters field: write, read and compare it");
 static_assert(sizeof(RadianceRecordTimes) == 2 * 8, "a new RadianceRecordTimes field: write, read and compare it");
 static_assert(sizeof(LookupCounters) == 2 * sizeof(CacheLookups) + sizeof(ShRotationCounters) + 4 * 8, "a new LookupCounters field");
-static_assert(sizeof(CacheFrameStats) == 4 * 8 + sizeof(LookupCounters) + sizeof(RadianceRecordTimes) + 4 * 8 + sizeof(RayCounters),
+static_assert(sizeof(CacheFrameStats) == 5 * 8 + sizeof(LookupCounters) + sizeof(RadianceRecordTimes) + 4 * 8 + sizeof(RayCounters),
               "a new CacheFrameStats field: write, read and compare it");
 
 /// Distinct values, one a call: no two fields of a sample hold the same value, and none its default.
@@ -162,6 +162,7 @@ template <class R> Persistent<R> sample(Values &v, const Persistent<R> *) {
     p.view.samples = {Point3f(v.next<float>(), v.next<float>(), v.next<float>()), Point3f(v.next<float>(), v.next<float>(), v.next<float>())};
     p.view.touched = v.next<uint64_t>();
     p.end = sample(v, (const R *)nullptr);
+    p.narrowed = {{p.t0 + 1, v.next<float>(), v.next<float>()}, {p.t0 + 3, v.next<float>(), v.next<float>()}};
     return p;
 }
 template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b) {
@@ -183,6 +184,12 @@ template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b
     CHECK(a.view.touched == b.view.touched);
     REQUIRE(a.end.has_value() == b.end.has_value());
     if (a.end) checkSame(*a.end, *b.end);
+    REQUIRE(a.narrowed.size() == b.narrowed.size());
+    for (size_t i = 0; i < a.narrowed.size(); ++i) {
+        CHECK(a.narrowed[i].from == b.narrowed[i].from);
+        CHECK(a.narrowed[i].radius == b.narrowed[i].radius);
+        CHECK(a.narrowed[i].unclampedRadius == b.narrowed[i].unclampedRadius);
+    }
 }
 
 ShRotationCounters sample(Values &v, const ShRotationCounters *) { return {v.next<uint64_t>(), v.next<double>()}; }
@@ -223,6 +230,7 @@ CacheFrameStats sample(Values &v, const CacheFrameStats *) {
     s.recordsCreated = v.next<uint64_t>();
     s.radianceRecordsCreated = v.next<uint64_t>();
     s.candidatesComputed = v.next<uint64_t>();
+    s.rejectedRecords = v.next<uint64_t>();
     s.lookups = sample(v, (const LookupCounters *)nullptr);
     s.radianceTimes = sample(v, (const RadianceRecordTimes *)nullptr);
     s.pixels = v.next<uint64_t>();
@@ -237,6 +245,7 @@ void checkSame(const CacheFrameStats &a, const CacheFrameStats &b) {
     CHECK(a.recordsCreated == b.recordsCreated);
     CHECK(a.radianceRecordsCreated == b.radianceRecordsCreated);
     CHECK(a.candidatesComputed == b.candidatesComputed);
+    CHECK(a.rejectedRecords == b.rejectedRecords);
     checkSame(a.lookups, b.lookups);
     checkSame(a.radianceTimes, b.radianceTimes);
     CHECK(a.pixels == b.pixels);
@@ -374,5 +383,10 @@ TEST_CASE("serialization: reads refuse what would crash a resumed render", "[ser
         Persistent<IrradianceRecord> p = sample(v, (const Persistent<IrradianceRecord> *)nullptr);
         p.n = 0;
         checkRefused(p, "a record with lifespan 0");
+    }
+    SECTION("radii narrowed at a frame not after the last") {
+        Persistent<IrradianceRecord> p = sample(v, (const Persistent<IrradianceRecord> *)nullptr);
+        p.narrowed[1].from = p.narrowed[0].from;
+        checkRefused(p, "radii narrowed at frame " + std::to_string(p.narrowed[0].from) + " out of order");
     }
 }

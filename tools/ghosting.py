@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """The ghosting case of temporal caching: how long a lighting change takes to show.
 
-    tools/ghosting.py [--scene scenes/ghosting.json] [--lifespans 5,10,20] [--modes lifespan,interpolated]
-        [--resolution WxH] [--ref-spp N] [--out DIR] [--trc PATH]
+    tools/ghosting.py [--scene scenes/ghosting.json] [--lifespans 5,10,20,inf] [--modes lifespan,interpolated]
+        [--detection on,off] [--resolution WxH] [--ref-spp N] [--out DIR] [--trc PATH]
 
-The scene is static for 20 frames, then an object moves (frames 20-30). For each --max-lifespan and
-temporal mode, diffuse mode renders the sequence; every frame's relMSE against a pt reference sequence
+The scene is static for 20 frames, then an object moves (frames 20-30). For each --max-lifespan, temporal
+mode and --change-detection setting, diffuse mode renders the sequence; every frame's relMSE against a pt reference sequence
 is compared with per-frame caching's (`--temporal off`). A frame is ghosted when its relMSE exceeds
 1.05x off's (the image-wide relMSE dilutes a ghost that covers a small region). Prints, per run, the ghosted frames and how many there are.
 
@@ -33,7 +33,8 @@ def relmse(trc, test, ref):
 def main():
     p = argparse.ArgumentParser(description="the ghosting case of temporal caching")
     p.add_argument("--scene", default="scenes/ghosting.json")
-    p.add_argument("--lifespans", default="5,10,20")
+    p.add_argument("--lifespans", default="5,10,20,inf")
+    p.add_argument("--detection", default="on,off")
     p.add_argument("--modes", default="lifespan,interpolated")
     p.add_argument("--resolution", default="64x64")
     p.add_argument("--ref-spp", type=int, default=256)
@@ -49,14 +50,15 @@ def main():
     run(a.trc, a.scene, os.path.join(a.out, "off"), common + ["--mode", "diffuse", "--temporal", "off"])
     off = relmse(a.trc, os.path.join(a.out, "off"), ref)
     print("per-frame caching: mean relMSE %.4g" % (sum(off) / len(off)))
-    for n in a.lifespans.split(","):
-        for m in a.modes.split(","):
-            out = os.path.join(a.out, "%s-%s" % (m, n))
-            run(a.trc, a.scene, out, common + ["--mode", "diffuse", "--temporal", m, "--max-lifespan", n])
-            e = relmse(a.trc, out, ref)
-            ghost = [f for f, (x, o) in enumerate(zip(e, off)) if x > 1.05 * o]
-            print("--temporal %-12s --max-lifespan %-3s: %2d ghosted frames %s, worst relMSE %.4g (off %.4g)" % (
-                m, n, len(ghost), ghost, max(e), max(off)), flush=True)
+    for d in a.detection.split(","):
+        for n in a.lifespans.split(","):
+            for m in a.modes.split(","):
+                out = os.path.join(a.out, "%s-%s-%s" % (m, n, d))
+                run(a.trc, a.scene, out, common + ["--mode", "diffuse", "--temporal", m, "--max-lifespan", n, "--change-detection", d])
+                e = relmse(a.trc, out, ref)
+                ghost = [f for f, (x, o) in enumerate(zip(e, off)) if x > 1.05 * o]
+                print("--change-detection %-3s --temporal %-12s --max-lifespan %-3s: %2d ghosted frames %s, worst relMSE %.4g (off %.4g)" % (
+                    d, m, n, len(ghost), ghost, max(e), max(off)), flush=True)
     return 0
 
 

@@ -8,7 +8,8 @@ late-light  scenes/hard/late-light.json (the lamp comes in at frame 11), diffuse
             mode, with trc's defaults (no delta_t_max, change detection on) and with the seed's (--max-lifespan 20,
             --change-detection off): the mean of frames 11.. against per-frame caching's (--temporal off), the frames
             more than 5% off it, and the worst frame's relMSE against a pt reference over per-frame caching's.
-reuse       glossy-spheres, moving-light and flythrough, radiance + interpolated, frames 0..N-1: records created,
+reuse       glossy-spheres, moving-light and flythrough, radiance mode, --temporal auto (interpolated where objects or
+            lights move, records that never expire in flythrough, where only the camera moves), frames 0..N-1: records created,
             replacements, lives ended by a detected change, mean relMSE against a pt reference, and the share of
             the frames' time change detection took (stats.json seconds_change_detection), defaults against the seed's.
 
@@ -84,7 +85,7 @@ def reuse(a):
         render(a, path, ref, ["--mode", "pt", "--spp", str(a.ref_spp), "--seed", "77"] + frames)
         for name, extra in (("defaults", []), ("seed", SEED)):
             out = os.path.join(base, name)
-            s = render(a, path, out, ["--mode", "radiance", "--temporal", "interpolated", "--spp", str(a.spp)] + frames + extra)
+            s = render(a, path, out, ["--mode", "radiance", "--spp", str(a.spp)] + frames + extra)
             fs = s["frames"]
             err = relmse(a, out, ref)
             share = sum(f.get("seconds_change_detection", 0.0) for f in fs) / sum(f["seconds"] for f in fs)
@@ -100,7 +101,7 @@ def main():
     p.add_argument("--resolution", default="64x64")
     p.add_argument("--spp", type=int, default=4)
     p.add_argument("--ref-spp", type=int, default=256)
-    p.add_argument("--frames", type=int, default=20)
+    p.add_argument("--frames", type=int, default=60)
     p.add_argument("--parts", default="late-light,reuse")
     a = p.parse_args()
     try:

@@ -19,7 +19,8 @@ seed; delete --cache-dir after changing trc's pt), then a grid of runs over the 
           moves). A scene without glossy materials gets no diffuse-mode runs: radiance mode
           is diffuse mode there (bit-identical images), the summary says so.
   sweep:* radiance + interpolated at spp 8 [4], one setting moved from its default:
-          accuracy 0.5,2 [2]; temporal-accuracy 0.05,0.2,0.4 [0.4]; max-lifespan 5,10,40 [5];
+          accuracy 0.5,2 [2]; temporal-accuracy 0.05,0.2,0.4 [0.4]; max-lifespan 5,10,20,40 [5];
+          temporal-tau l2,band [band] (the SH sweeps' condition applies: radiance records only);
           sh-order 4,8,12 with --sh-order-policy lowest [8]; sh-order 4,8,12,20 with --sh-order-policy fixed [8]
           (the sweep of trc's default policy has the default run as its centre);
           hemisphere 8,16 [8]. The SH sweeps only where the scene has glossy materials. A value
@@ -112,7 +113,7 @@ FULL = {
     "width": 96, "frames": (0, 29), "ref_spp": 512,
     "pt_spp": [1, 2, 4, 8, 16, 32, 64, 128],
     "cache_spp": [2, 4, 8], "extra_spp": {"off": [16], "interpolated": [16, 32]}, "sweep_spp": 8,
-    "sweeps": {"accuracy": [0.5, 2], "temporal_accuracy": [0.05, 0.2, 0.4], "max_lifespan": [5, 10, 40],
+    "sweeps": {"accuracy": [0.5, 2], "temporal_accuracy": [0.05, 0.2, 0.4], "max_lifespan": [5, 10, 20, 40], "temporal_tau": ["l2", "band"],
                "sh_order": [4, 8, 12], "sh_order_fixed": [4, 8, 12, 20], "hemisphere": [8, 16]},
     "mitsuba_spp": [1, 2, 4, 8, 16, 32, 64],
     "scene_frames": {"glossy-spheres": (0, 59), "ghosting": (0, 39)},
@@ -121,7 +122,7 @@ QUICK = {
     "width": 48, "frames": (0, 5), "ref_spp": 64,
     "pt_spp": [1, 2, 4, 8, 16],
     "cache_spp": [2, 4], "extra_spp": {"interpolated": [8]}, "sweep_spp": 4,
-    "sweeps": {"accuracy": [2], "temporal_accuracy": [0.4], "max_lifespan": [5],
+    "sweeps": {"accuracy": [2], "temporal_accuracy": [0.4], "max_lifespan": [5], "temporal_tau": ["band"],
                "sh_order": [8], "sh_order_fixed": [8], "hemisphere": [8]},
     "mitsuba_spp": [1, 4, 16],
     "scene_frames": {"ghosting": (18, 23)},
@@ -130,12 +131,13 @@ QUICK = {
 SETTINGS = {
     "accuracy": ("--accuracy", "accuracy", "accuracy a"),
     "temporal_accuracy": ("--temporal-accuracy", "temporal_accuracy", "temporal accuracy a^t"),
-    "max_lifespan": ("--max-lifespan", "max_lifespan", "max lifespan δtmax"),
+    "max_lifespan": ("--max-lifespan", "max_lifespan", "max lifespan δtmax (inf plotted at 80)"),
+    "temporal_tau": ("--temporal-tau", "temporal_tau", "τ of radiance records (0 irradiance, 1 l2, 2 band)"),
     "sh_order": ("--sh-order", "sh_order", "SH order (policy lowest)"),
     "sh_order_fixed": ("--sh-order", "sh_order", "SH order (policy fixed)"),
     "hemisphere": ("--hemisphere", "hemisphere", "hemisphere M"),
 }
-COLUMNS = ["scene", "mode", "temporal", "accuracy", "temporal_accuracy", "max_lifespan", "sh_order", "hemisphere",
+COLUMNS = ["scene", "mode", "temporal", "accuracy", "temporal_accuracy", "max_lifespan", "temporal_tau", "sh_order", "hemisphere",
            "spp", "frames", "seconds", "relmse", "flip", "flicker", "records", "peak_rss_mb",
            "group", "temporal_resolved", "sh_order_policy", "resolution", "relmse_vs_mitsuba", "relmse_ldr", "max_jump",
            "records_alive_mean", "trc_total_seconds", "seconds_shading_plan", "process_seconds", "run"]
@@ -234,7 +236,20 @@ def as_number(text):
         v = float(text)
     except (TypeError, ValueError):
         return text
+    if not math.isfinite(v):
+        return v
     return int(v) if v == int(v) and "." not in str(text) else v
+
+
+TAU_KINDS = ["irradiance", "l2", "band"]
+
+
+def plot_value(setting, value):
+    """A sweep value on its panel's x axis: the tau kinds by their index, an unbounded lifespan at 80."""
+    if setting == "temporal_tau":
+        return float(TAU_KINDS.index(value))
+    v = float(value)
+    return 80.0 if math.isinf(v) else v
 
 
 class Scene:
@@ -367,7 +382,7 @@ def plan(scenes, grid, defaults):
             notes.append(f"no --temporal auto runs: trc's auto plan here is {sc.auto.get('mode', '?')} "
                          f"({sc.auto.get('why', '')}), already in the grid")
         for setting, values in grid["sweeps"].items():
-            if setting.startswith("sh_order") and not sc.glossy:
+            if (setting.startswith("sh_order") or setting == "temporal_tau") and not sc.glossy:
                 notes.append(f"no {SETTINGS[setting][2]} sweep: no glossy materials, so no radiance records")
                 continue
             default = effective_default(sc, setting, defaults)
@@ -509,7 +524,7 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
             row.update(accuracy=s.get("accuracy"), temporal_accuracy=round(s["temporal_accuracy"], 6),
                        max_lifespan=s.get("max_lifespan"), hemisphere=s.get("hemisphere"))
             if run.mode == "radiance":
-                row.update(sh_order=s.get("sh_order"), sh_order_policy=s.get("sh_order_policy"))
+                row.update(sh_order=s.get("sh_order"), sh_order_policy=s.get("sh_order_policy"), temporal_tau=s.get("temporal_tau"))
             t = stats.get("temporal", {})
             row["temporal_resolved"] = t.get("mode", run.temporal) + (" (never expire)" if t.get("never_expire") else "")
             row["records_alive_mean"] = float(np.mean([f.get("records_alive", 0) for f in stats["frames"]]))
@@ -823,12 +838,12 @@ def plots(args, sc, rows, stats_by_id):
         if not pts:
             continue
         with_centre = lambda st, runs: runs + (centre if st not in POLICY or default_policy(st, args.defaults) else [])
-        series_s = {"lowest" if setting == "sh_order" else "interpolated": [(float(r[col]), r["relmse"], r["seconds"]) for r in with_centre(setting, pts)]}
+        series_s = {"lowest" if setting == "sh_order" else "interpolated": [(plot_value(setting, r[col]), r["relmse"], r["seconds"]) for r in with_centre(setting, pts)]}
         if setting == "sh_order":
             fixed = [r for r in family if r["group"] == "sweep:sh_order_fixed"]
             if fixed:
                 series_s["fixed"] = [(float(r[col]), r["relmse"], r["seconds"]) for r in with_centre("sh_order_fixed", fixed)]
-        default = float(centre[0][col]) if centre else None
+        default = plot_value(setting, centre[0][col]) if centre else None
         panels.append((SETTINGS[setting][2].replace(" (policy lowest)", ""), default,
                        setting in ("accuracy", "temporal_accuracy"), series_s))
     sp.sweeps(panels, f"{sc.name}: radiance interpolated, spp {spp}, one setting moved at a time", base + "-sweeps.png")

@@ -69,25 +69,20 @@ bool emits(const Scene &scene, const Object &o) {
     return false;
 }
 
-/// The motion over one step, pose(t + 1) against pose(t): translation, rotation and scale changes.
-struct Motion {
-    Vector3f dT;
-    Quaternionf dR;
-    float dS;
-    float size; ///< the largest translation magnitude at either end: the unit of the tolerance
-};
-
-Motion motionOver(const TransformTrack &track, int t) {
+/// How fast a source moves over step t -> t + 1: the largest distance a point of its model bounds (of radius
+/// `radius` about the origin) travels, bounded by translation + rotation angle x reach + scale change x reach.
+float motionRate(const TransformTrack &track, int t, float radius) {
     const Similarity a = track.eval(float(t)), b = track.eval(float(t + 1));
-    return {b.translate - a.translate, (b.rotation * a.rotation.inverse()).normalized(), b.scale / a.scale,
-            std::max({1.0f, a.translate.norm(), b.translate.norm()})};
+    const float reach = radius * std::max(a.scale, b.scale);
+    return (b.translate - a.translate).norm() + a.rotation.angularDistance(b.rotation) * reach + std::abs(b.scale - a.scale) * radius;
 }
 
-/// Two steps move alike: keyed motion is piecewise linear, so this holds within a key interval up to float rounding.
-bool sameMotion(const Motion &a, const Motion &b) {
-    constexpr float kTolerance = 1e-5f; // relative to the translation's size; radians for the rotation
-    return (a.dT - b.dT).norm() <= kTolerance * std::max(a.size, b.size) && a.dR.angularDistance(b.dR) <= kTolerance &&
-           std::abs(a.dS - b.dS) <= kTolerance;
+/// Two steps move alike for tau (docs/algorithms.md §1.8): both at rest, or both moving at rates within a factor
+/// of 2. A turn at the same speed is alike (tau's linear prediction of the change's size still holds); a start, a
+/// stop or a jump is not.
+bool alike(float a, float b) {
+    if (a == 0.0f || b == 0.0f) return a == b;
+    return std::max(a, b) <= 2.0f * std::min(a, b);
 }
 
 } // namespace
@@ -160,12 +155,16 @@ ChangeSources::ChangeSources(const Scene &scene, int first, int last) : first_(f
         s.object = object;
         if (emitter) s.light = lights.size() - 1;
         for (int t = first_; t < first_ + frames; ++t) s.bounds.push_back(movedBox(model, track.eval(float(t))));
+        const float radius = std::max(model.min().norm(), model.max().norm());
         uint32_t run = 0;
+        float before = 0.0f;
         for (int t = first_; t <= last_; ++t) {
-            const Motion m = motionOver(track, t);
-            if (t > first_ && !sameMotion(m, motionOver(track, t - 1))) ++run;
+            const bool moves = !(track.eval(float(t)) == track.eval(float(t + 1)));
+            const float rate = moves ? std::max(motionRate(track, t, radius), std::numeric_limits<float>::min()) : 0.0f;
+            if (t > first_ && !alike(rate, before)) ++run;
+            before = rate;
             s.segment.push_back(run);
-            s.moves.push_back(!(track.eval(float(t)) == track.eval(float(t + 1))));
+            s.moves.push_back(moves);
         }
         sources_.push_back(std::move(s));
     };

@@ -53,7 +53,8 @@ Box3f movedBox(const Box3f &b, const Similarity &d);
 RecordView viewAt(const RecordView &v, const Similarity &d);
 
 /// The things that can change light between two frames: animated objects (emitting or not) and animated point
-/// lights, with their bounds at every frame of a sequence and their motion over every step t -> t + 1.
+/// lights, with their bounds at every frame of a sequence and, over every step t -> t + 1, whether they move and
+/// the run of alike steps (at rest, or moving at rates within a factor of 2) the step belongs to.
 class ChangeSources {
 public:
     /// The sources of `scene` over frames first..last (bounds up to last + 1).
@@ -67,7 +68,7 @@ public:
     /// bounds at t or t + 1 overlap the view box, or the convex hull of the hits' box and an emitter's bounds (where
     /// the hits' shadow rays run). An emitter's own light is tested by lights(), not here.
     uint64_t touching(const RecordView &v, int t) const;
-    /// Whether source k moves over step t differently than over step t0 (the step the record's τ measured).
+    /// Whether source k's motion over step t is not alike that over step t0 (the step the record's tau measured).
     bool motionChanged(size_t k, int t0, int t) const { return segment(k, t) != segment(k, t0); }
     /// Whether source k's motion changes at step t (it differs from step t - 1's).
     bool motionStartsAt(size_t k, int t) const { return t > first_ && segment(k, t) != segment(k, t - 1); }
@@ -89,7 +90,7 @@ private:
         int object = -1;             ///< the object, or -1 for a point light
         size_t light = SIZE_MAX;     ///< its index among the emitters, if it is one
         std::vector<Box3f> bounds;     ///< world bounds at frames first..last + 1
-        std::vector<uint32_t> segment; ///< per step first..last: the run of equal motions the step belongs to
+        std::vector<uint32_t> segment; ///< per step first..last: the run of alike motions the step belongs to
         std::vector<uint8_t> moves;    ///< per step first..last: its pose changes over the step
     };
     size_t step(int t) const { return size_t(std::clamp(t, first_, last_) - first_); }

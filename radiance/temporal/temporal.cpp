@@ -15,7 +15,7 @@ const EnumNames<TemporalMode> &temporalModeNames() {
 }
 
 const EnumNames<TauKind> &tauKindNames() {
-    static const EnumNames<TauKind> names("tau", {{TauKind::Irradiance, "irradiance"}, {TauKind::L2, "l2"}});
+    static const EnumNames<TauKind> names("tau", {{TauKind::Irradiance, "irradiance"}, {TauKind::L2, "l2"}, {TauKind::Band, "band"}});
     return names;
 }
 
@@ -35,16 +35,32 @@ double temporalChange(double y0, double y1, double floor) {
     return std::abs(b / a - 1.0);
 }
 
-// docs/algorithms.md §1.7 (TauKind::L2): ||b - a|| / (||a|| + floor).
-double coefficientChange(const std::vector<float> &a, const std::vector<float> &b, double floor) {
+namespace {
+
+// docs/algorithms.md §1.7 (TauKind::L2, Band): ||b - a|| / (||a|| + floor) over coefficients [from, to).
+double rangeChange(const std::vector<float> &a, const std::vector<float> &b, size_t from, size_t to, double floor) {
     double d2 = 0.0, a2 = 0.0;
-    for (size_t i = 0; i < a.size(); ++i) {
+    for (size_t i = from; i < to; ++i) {
         d2 += (double(b[i]) - double(a[i])) * (double(b[i]) - double(a[i]));
         a2 += double(a[i]) * double(a[i]);
     }
     const double denom = std::sqrt(a2) + floor;
     if (!std::isfinite(d2) || !std::isfinite(denom)) return std::numeric_limits<double>::quiet_NaN(); // lifespan 1
     return denom > 0.0 ? std::sqrt(d2) / denom : 0.0;
+}
+
+} // namespace
+
+double coefficientChange(const std::vector<float> &a, const std::vector<float> &b, double floor) { return rangeChange(a, b, 0, a.size(), floor); }
+
+double bandChange(const std::vector<float> &a, const std::vector<float> &b, int order, double floor) {
+    double worst = 0.0;
+    for (int l = 0; l < order; ++l) {
+        // Band l holds coefficients l^2 .. (l+1)^2 - 1, three channels each.
+        const double c = rangeChange(a, b, size_t(3 * l * l), size_t(3 * (l + 1) * (l + 1)), floor);
+        if (!(c <= worst)) worst = c; // NaN wins: lifespan 1
+    }
+    return worst;
 }
 
 int lifespan(double change, double accuracy, int maxLifespan) {

@@ -28,6 +28,7 @@ enum class TemporalMode {
 enum class TauKind {
     Irradiance, ///< tau = E(t0+1)/E(t0) of the irradiance the coefficients imply
     L2,         ///< |tau - 1| = ||Lambda(t0+1) - Lambda(t0)|| / ||Lambda(t0)|| (the L2 change of L_i, Parseval)
+    Band,       ///< |tau - 1| = max_l ||Lambda_l(t0+1) - Lambda_l(t0)|| / ||Lambda_l(t0)||: each band's own change
 };
 
 struct TemporalSettings {
@@ -46,7 +47,7 @@ struct TemporalSettings {
 
 /// off, lifespan, extrapolated, interpolated, auto.
 const EnumNames<TemporalMode> &temporalModeNames();
-/// irradiance, l2.
+/// irradiance, l2, band.
 const EnumNames<TauKind> &tauKindNames();
 
 /// What a job's records do over its frames, and why (trc info and stats.json say it).
@@ -70,6 +71,11 @@ double temporalChange(double y0, double y1, double floor);
 /// by Parseval the relative L2 change of the band-limited radiance (docs/algorithms.md §1.7). A NaN or Inf
 /// coefficient gives NaN (lifespan 1).
 double coefficientChange(const std::vector<float> &a, const std::vector<float> &b, double floor);
+
+/// TauKind::Band: the largest relative L2 change of one band's coefficients, max over l < order of
+/// ||b_l - a_l|| / (||a_l|| + floor) (RGB-interleaved coefficients, docs/algorithms.md §1.7). It sees a change of
+/// direction that leaves the whole vector's norm, and the low bands, nearly alone (a highlight that moves).
+double bandChange(const std::vector<float> &a, const std::vector<float> &b, int order, double floor);
 
 /// Gautron et al. 2007's lifespan n = clamp(floor(a^t / |tau - 1|), 1, delta_t_max) (docs/algorithms.md §1.2),
 /// from change = |tau - 1|: no change gives delta_t_max; NaN or negative change gives 1.

@@ -72,6 +72,7 @@ double magnitude(const RadianceRecord &r, TauKind kind) {
 double change(const IrradianceRecord &a, const IrradianceRecord &b, TauKind, double floor) { return temporalChange(luminance(a.E), luminance(b.E), floor); }
 double change(const RadianceRecord &a, const RadianceRecord &b, TauKind kind, double floor) {
     if (kind == TauKind::L2) return coefficientChange(a.lambda, b.lambda, floor);
+    if (kind == TauKind::Band) return bandChange(a.lambda, b.lambda, a.order, floor);
     return temporalChange(magnitude(a, kind), magnitude(b, kind), floor);
 }
 

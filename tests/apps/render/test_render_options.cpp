@@ -54,7 +54,7 @@ TEST_CASE("enum name tables: each value parses from its name, an unknown name's 
     checkRoundTrip(weightKindNames(), {WeightKind::KappaMax, WeightKind::Ward});
     checkRoundTrip(shOrderPolicyNames(), {ShOrderPolicy::Fixed, ShOrderPolicy::Lowest});
     checkRoundTrip(temporalModeNames(), {TemporalMode::Off, TemporalMode::Lifespan, TemporalMode::Extrapolated, TemporalMode::Interpolated, TemporalMode::Auto});
-    checkRoundTrip(tauKindNames(), {TauKind::Irradiance, TauKind::L2});
+    checkRoundTrip(tauKindNames(), {TauKind::Irradiance, TauKind::L2, TauKind::Band});
     checkRoundTrip(noiseKindNames(), {NoiseKind::Static, NoiseKind::PerFrame});
     checkRoundTrip(lookupRateNames(), {LookupRate::PerPixel, LookupRate::PerSample});
     CHECK(renderModeNames().list(" | ") == "pt | diffuse | radiance | auto");

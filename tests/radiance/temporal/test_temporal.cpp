@@ -39,6 +39,20 @@ TEST_CASE("lifespan: Gautron et al.'s n = clamp(floor(a^t / |tau - 1|), 1, dt_ma
     CHECK(coefficientChange({3.0f, 4.0f}, {3.0f, 4.5f}, 0.0) == Approx(0.1));
     CHECK(coefficientChange({0.0f, 0.0f}, {0.0f, 0.0f}, 0.0) == 0.0);
     CHECK(std::isfinite(coefficientChange({0.0f, 0.0f}, {1.0f, 0.0f}, 1e-6)));
+    // bandChange: band 0 holds 10 (one channel), band 1 a unit lobe along y that turns to z: the norm of the whole
+    // vector and of each band stay, the L2 change is sqrt(2)/sqrt(101), band 1's own change sqrt(2)/1.
+    std::vector<float> before(12, 0.0f), after(12, 0.0f);
+    before[0] = after[0] = 10.0f;
+    before[3 * 1] = 1.0f; // (l, m) = (1, -1), red
+    after[3 * 2] = 1.0f;  // (1, 0), red
+    CHECK(coefficientChange(before, after, 0.0) == Approx(std::sqrt(2.0) / std::sqrt(101.0)));
+    CHECK(bandChange(before, after, 2, 0.0) == Approx(std::sqrt(2.0)));
+    CHECK(bandChange(before, before, 2, 0.0) == 0.0);
+    // The floor bounds a dark band's share: band 1 empty before, 1 after, with floor 0.5: 1 / 0.5.
+    std::vector<float> dark = before;
+    dark[3] = 0.0f;
+    CHECK(bandChange(dark, after, 2, 0.5) == Approx(2.0));
+    CHECK(lifespan(bandChange({std::nanf(""), 0, 0}, {1, 0, 0}, 1, 0.0), 0.1, 20) == 1);
 }
 
 TEST_CASE("a NaN or Inf light in a record or its estimate gives lifespan 1, never a long life", "[temporal][lifespan][nan]") {

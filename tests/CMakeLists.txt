@@ -81,4 +81,8 @@ foreach(case same-pixels kill-worker kill-client bad-input)
 endforeach()
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
   PROPERTIES SKIP_RETURN_CODE 77)
+# Label "venv": the tests of tools/ in the venv. The sanitizer suite (CMakePresets.json, asan) leaves them out: they test
+# Python tools, whose C++ paths the suite covers already; the release suite runs them.
+set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
+  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input PROPERTIES LABELS venv)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -69,20 +69,30 @@ bool emits(const Scene &scene, const Object &o) {
     return false;
 }
 
-/// How fast a source moves over step t -> t + 1: the largest distance a point of its model bounds (of radius
-/// `radius` about the origin) travels, bounded by translation + rotation angle x reach + scale change x reach.
-float motionRate(const TransformTrack &track, int t, float radius) {
+/// A source's motion over step t -> t + 1, as change detection compares it.
+struct StepMotion {
+    float rate = 0.0f;                       ///< how far a point of its bounds can travel: 0 at rest
+    Vector3f heading = Vector3f::Zero();     ///< the direction of its translation (zero where it does not translate)
+};
+
+/// The motion over step t -> t + 1 of a source whose model bounds reach `radius` from its origin: the rate bounds the
+/// travel of a point by translation + rotation angle x reach + scale change x reach.
+StepMotion stepMotion(const TransformTrack &track, int t, float radius) {
     const Similarity a = track.eval(float(t)), b = track.eval(float(t + 1));
+    if (a == b) return {};
+    const Vector3f d = b.translate - a.translate;
     const float reach = radius * std::max(a.scale, b.scale);
-    return (b.translate - a.translate).norm() + a.rotation.angularDistance(b.rotation) * reach + std::abs(b.scale - a.scale) * radius;
+    const float rate = d.norm() + a.rotation.angularDistance(b.rotation) * reach + std::abs(b.scale - a.scale) * radius;
+    return {std::max(rate, std::numeric_limits<float>::min()), d.norm() > 0.0f ? Vector3f(d.normalized()) : Vector3f::Zero()};
 }
 
-/// Two steps move alike for tau (docs/algorithms.md §1.8): both at rest, or both moving at rates within a factor
-/// of 2. A turn at the same speed is alike (tau's linear prediction of the change's size still holds); a start, a
-/// stop or a jump is not.
-bool alike(float a, float b) {
-    if (a == 0.0f || b == 0.0f) return a == b;
-    return std::max(a, b) <= 2.0f * std::min(a, b);
+/// Two steps move alike for tau (docs/algorithms.md §1.8): both at rest, or both moving at rates within a factor of 2
+/// and, where both translate, headings within 30 degrees. A start, a stop, a jump or a turn is not: the light's path
+/// bends there, and a node of the interpolated chain belongs there.
+bool alike(const StepMotion &a, const StepMotion &b) {
+    if (a.rate == 0.0f || b.rate == 0.0f) return a.rate == b.rate;
+    const bool turns = a.heading != Vector3f::Zero() && b.heading != Vector3f::Zero() && a.heading.dot(b.heading) < std::cos(float(M_PI) / 6.0f);
+    return !turns && std::max(a.rate, b.rate) <= 2.0f * std::min(a.rate, b.rate);
 }
 
 } // namespace
@@ -157,14 +167,13 @@ ChangeSources::ChangeSources(const Scene &scene, int first, int last) : first_(f
         for (int t = first_; t < first_ + frames; ++t) s.bounds.push_back(movedBox(model, track.eval(float(t))));
         const float radius = std::max(model.min().norm(), model.max().norm());
         uint32_t run = 0;
-        float before = 0.0f;
+        StepMotion before;
         for (int t = first_; t <= last_; ++t) {
-            const bool moves = !(track.eval(float(t)) == track.eval(float(t + 1)));
-            const float rate = moves ? std::max(motionRate(track, t, radius), std::numeric_limits<float>::min()) : 0.0f;
-            if (t > first_ && !alike(rate, before)) ++run;
-            before = rate;
+            const StepMotion m = stepMotion(track, t, radius);
+            if (t > first_ && !alike(m, before)) ++run;
+            before = m;
             s.segment.push_back(run);
-            s.moves.push_back(moves);
+            s.moves.push_back(m.rate > 0.0f);
         }
         sources_.push_back(std::move(s));
     };

@@ -16,7 +16,7 @@
 namespace trc {
 
 struct RenderJob {
-    RenderMode mode = RenderMode::Pt;
+    RenderMode mode = RenderMode::Auto; ///< --mode, default auto: simulate only what the scene calls for
     RenderSettings render;
     CacheModeSettings cache;           ///< settings of the cache modes (diffuse, radiance)
     TemporalSettings temporal;         ///< record reuse across frames in the cache modes

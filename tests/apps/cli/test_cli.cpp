@@ -19,7 +19,7 @@ TEST_CASE("trc render writes EXR, PNG and stats.json", "[cli]") {
     test::TempDir dir;
     const std::string outDir = dir.file("render");
     const Run r = runTrc(dir, "render " + test::sourcePath("scenes/glossy-spheres.json") +
-                               " --frames 3:4 --spp 2 --resolution 24x16 --bounces 1 --quiet --out " + outDir);
+                               " --mode pt --frames 3:4 --spp 2 --resolution 24x16 --bounces 1 --quiet --out " + outDir);
     INFO(r.err);
     REQUIRE(r.status == 0);
     CHECK(r.err.empty()); // --quiet
@@ -36,6 +36,21 @@ TEST_CASE("trc render writes EXR, PNG and stats.json", "[cli]") {
     CHECK(stats["frames"][0]["rays"]["camera"] == 24 * 16 * 2);
     CHECK(stats["frames"][0]["rays"]["shadow"].get<uint64_t>() > 0);
     CHECK(stats["effects"]["glossy"] == true);
+}
+
+TEST_CASE("trc render as it comes simulates what the scene calls for: radiance caching for glossy materials, else diffuse", "[cli]") {
+    test::TempDir dir;
+    for (const auto &[scene, expect] : {std::pair<const char *, const char *>{"scenes/glossy-spheres.json", "radiance"}, {"scenes/diffuse-room.json", "diffuse"}}) {
+        const std::string out = dir.file(expect);
+        const Run r = runTrc(dir, "render " + test::sourcePath(scene) + " --frames 0:1 --spp 1 --resolution 16x16 --quiet --out " + out);
+        INFO(scene << ": " << r.err);
+        REQUIRE(r.status == 0);
+        const auto stats = nlohmann::json::parse(slurp(out + "/stats.json"));
+        CHECK(stats["settings"]["mode"] == "auto");
+        CHECK(stats["mode"] == expect);
+        CHECK(stats["temporal"]["mode"] == "interpolated"); // objects move in both
+        CHECK(stats["frames"][0].contains("records_created"));
+    }
 }
 
 TEST_CASE("the scene's render block sets defaults and the command line wins", "[cli]") {

@@ -31,7 +31,9 @@ TEST_CASE("render options: stats.json's settings, the checkpoint key and --help'
                                                     "lookups", "sh_order", "sh_tolerance", "sh_order_policy", "temporal", "temporal_accuracy", "max_lifespan", "change_detection",
                                                     "temporal_tau", "out", "quiet"});
     CHECK(settings["threads"] == 3);
-    CHECK(settings["mode"] == "pt");
+    CHECK(settings["mode"] == "auto");
+    CHECK(settings["max_lifespan"] == "inf");
+    CHECK(settings["change_detection"] == "on");
     CHECK(settings["mis"] == "on");
     CHECK(settings["noise"] == "static");
     nlohmann::json result = settings;

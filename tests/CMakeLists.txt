@@ -30,6 +30,7 @@ add_executable(trc_tests
   radiance/irradiance/test_irradiance_cache.cpp
   radiance/modes/test_hard_scenes.cpp
   radiance/modes/test_lookup_rate.cpp
+  radiance/modes/test_placement.cpp
   radiance/plan/test_effects.cpp
   radiance/temporal/test_change_detection.cpp
   radiance/temporal/test_record_store.cpp

@@ -65,30 +65,30 @@ struct Candidate {
 /// earlier chunk covers it would have been found redundant at insertion); only fewer are gathered in vain.
 constexpr size_t kChunkPixels = 4096;
 
-/// The pixels of one pass in row-major order: those on the `spacing` grid, less (after the first pass) those
-/// on the coarser one; next() hands them out a chunk at a time.
+/// The pixels of one pass in row-major order: the first pass takes every pixel of the `step` grid; a later one the
+/// pixels at (ox, oy) + the `step` grid (one of the three sublattices of a grid half as coarse); next() hands them out a
+/// chunk at a time.
 class PassPixels {
 public:
-    PassPixels(const RenderSettings &rs, int spacing, bool first) : width_(rs.width), height_(rs.height), spacing_(spacing), first_(first) {}
+    PassPixels(const RenderSettings &rs, int step, int ox, int oy) : width_(rs.width), height_(rs.height), step_(step), ox_(ox), x_(ox), y_(oy) {}
 
     /// The next chunk (empty when the pass is done).
     const std::vector<uint64_t> &next() {
         chunk_.clear();
         while (y_ < height_ && chunk_.size() < kChunkPixels) {
-            if (first_ || (x_ % (2 * spacing_)) != 0 || (y_ % (2 * spacing_)) != 0) chunk_.push_back(uint64_t(y_) * uint64_t(width_) + uint64_t(x_));
-            x_ += spacing_;
+            if (x_ < width_) chunk_.push_back(uint64_t(y_) * uint64_t(width_) + uint64_t(x_));
+            x_ += step_;
             if (x_ >= width_) {
-                x_ = 0;
-                y_ += spacing_;
+                x_ = ox_;
+                y_ += step_;
             }
         }
         return chunk_;
     }
 
 private:
-    int width_, height_, spacing_;
-    bool first_;
-    int x_ = 0, y_ = 0;
+    int width_, height_, step_, ox_;
+    int x_, y_;
     std::vector<uint64_t> chunk_;
 };
 
@@ -158,8 +158,7 @@ void placeChunk(const FrameContext &c, const std::vector<uint64_t> &pixels, Fram
 }
 
 /// One placement pass, a chunk of pixels at a time (docs/algorithms.md §6.3, the overture).
-void placementPass(const FrameContext &c, int spacing, bool first, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
-    PassPixels pass(c.rs, spacing, first);
+void placementPass(const FrameContext &c, PassPixels pass, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
     for (const std::vector<uint64_t> *chunk = &pass.next(); !chunk->empty(); chunk = &pass.next()) placeChunk(c, *chunk, caches, stats, placed);
 }
 
@@ -175,7 +174,13 @@ void placeRecords(const FrameContext &c, FrameCaches &caches, CacheFrameStats &s
     if (c.rs.pt.bounces >= 1) {
         int spacing = 1;
         while (spacing * 2 <= c.cs.overtureSpacing) spacing *= 2;
-        for (bool first = true; spacing >= 1; spacing /= 2, first = false) placementPass(c, spacing, first, caches, stats, placed);
+        placementPass(c, PassPixels(c.rs, spacing, 0, 0), caches, stats, placed);
+        // Each finer grid in three sublattices, the cell centres first: a sublattice's pixels are two spacings apart,
+        // so fewer of a pass's candidates, gathered together, cover one another (docs/algorithms.md §6.3).
+        for (int s = spacing / 2; s >= 1; s /= 2)
+            for (const auto &[ox, oy] : {std::pair<int, int>{s, s}, {s, 0}, {0, s}})
+                for (const auto &[qx, qy] : {std::pair<int, int>{0, 0}, {2 * s, 2 * s}, {2 * s, 0}, {0, 2 * s}})
+                    placementPass(c, PassPixels(c.rs, 4 * s, ox + qx, oy + qy), caches, stats, placed);
     }
     stats.secondsRecords += t0.seconds();
     stats.embreeSecondsRecords += (RayTiming::totals() - embree0).seconds;

@@ -162,9 +162,11 @@ def fmt_duration(s):
 
 
 def fmt_num(v, digits=3):
+    if isinstance(v, float) and math.isinf(v):
+        return "inf"  # no --max-lifespan cap
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "-"
-    if isinstance(v, int):
+    if isinstance(v, (int, str)):
         return str(v)
     return f"{v:.{digits}g}"
 
@@ -668,7 +670,7 @@ def setting_table(rows, grid, defaults):
 
     def add(setting, label, col, runs, is_default):
         st = status.setdefault(setting, {"family": None, "sweep": None, "on_family": [], "on_sweep": []})
-        for r in sorted(runs, key=lambda r: float(r[col])):
+        for r in sorted(runs, key=lambda r: plot_value(setting, r[col])):
             fam_st, sweep_st = status_text(r, family), status_text(r, runs)
             if good(fam_st):
                 st["on_family"].append(fmt_num(r[col]))
@@ -774,7 +776,7 @@ def defaults_section(scenes, statuses, defaults):
          "run (the sweeps' spp) lies: against that front / against the setting's own sweep only.", "",
          "| setting | trc default | " + " | ".join(sc.name for sc in scenes) + " |",
          "|---|---|" + "---|" * len(scenes)]
-    for setting in ["accuracy", "temporal_accuracy", "max_lifespan", "sh_order", "sh_order_fixed", "hemisphere", "spp"]:
+    for setting in ["accuracy", "temporal_accuracy", "max_lifespan", "temporal_tau", "sh_order", "sh_order_fixed", "hemisphere", "spp"]:
         if setting == "spp":
             label = "`--spp`"
             default = f"{defaults.get('--spp', '?')} (render.spp: " + ", ".join(

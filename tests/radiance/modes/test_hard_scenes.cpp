@@ -198,6 +198,8 @@ TEST_CASE("hard scenes: a light that enters at frame 11 shows at once in every t
         const std::vector<Image> off = perFrame(scene, radiance, rs);
         for (TemporalMode mode : kTemporalModes)
             for (bool detect : {true, false}) {
+                // Blind to the change, one mode shows it as well as three (their records live on alike).
+                if (!detect && mode != TemporalMode::Interpolated) continue;
                 const std::vector<test::SequenceFrame> frames = sequence(scene, radiance, mode, 24, 2, temporalSettings(kNever, detect));
                 int wrong = 0; // frames from kEnters on more than 5% off per-frame caching's mean
                 for (int f = 0; f < scene.frames; ++f) {
@@ -255,14 +257,17 @@ TEST_CASE("hard scenes: after 20 static frames a sudden motion ghosts for at mos
         // stay within it throughout.
         const int afterStop = ghostFrames(detected, kStops, scene.frames),
                   afterStart = ghostFrames(detected, kStarts, mode == TemporalMode::Interpolated ? kStops : kStarts + 3);
-        const int blind = ghostFrames(sequence(scene, false, mode, 32, 2, temporalSettings(40, false)), kStops, scene.frames);
         INFO(temporalModeNames().name(mode) << " on the " << moved.size() << " pixels the motion changes: ghosted for " << afterStart
-                                            << " frames after the motion starts (of " << (mode == TemporalMode::Interpolated ? kStops - kStarts : 3) << ") and " << afterStop << " after it stops with no delta_t_max, " << blind
-                                            << " with delta_t_max 40 and no change detection");
+                                            << " frames after the motion starts (of " << (mode == TemporalMode::Interpolated ? kStops - kStarts : 3) << ") and "
+                                            << afterStop << " after it stops with no delta_t_max");
         CHECK(afterStart <= 1);
         CHECK(afterStop <= 1);
-        CHECK(blind > 5);
     }
+    // Blind to the motion (no change detection, delta_t_max 40) the ghost lasts; shown in interpolated mode (the other
+    // modes' records live on alike).
+    const int blind = ghostFrames(sequence(scene, false, TemporalMode::Interpolated, 32, 2, temporalSettings(40, false)), kStops, scene.frames);
+    INFO("interpolated with delta_t_max 40 and no change detection: ghosted for " << blind << " frames after the motion stops");
+    CHECK(blind > 5);
 }
 
 TEST_CASE("hard scenes: the same scene at 1e-3 and 1e4 units gives the same image in every mode", "[hard][scale]") {

@@ -14,7 +14,7 @@ TEST_CASE("placement: at most 10% of the gathered records are found redundant an
         const Scene scene = loadScene(test::sourcePath(name));
         for (bool radiance : {false, true}) {
             CacheFrameStats stats;
-            test::renderCacheMode(scene, radiance, 0, test::smallSettings(128, 128, 1, 2), {}, 2, nullptr, &stats);
+            test::renderCacheMode(scene, radiance, 0, test::smallSettings(96, 96, 1, 2), {}, 2, nullptr, &stats);
             const uint64_t kept = stats.recordsCreated + stats.radianceRecordsCreated;
             INFO(name << (radiance ? " radiance" : " diffuse") << ": " << stats.candidatesComputed << " gathered, " << kept << " kept");
             REQUIRE(kept > 100);

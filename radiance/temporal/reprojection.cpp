@@ -55,8 +55,8 @@ void fillHoles(HemisphereStrata &h, const std::vector<bool> &filled) {
 /// moved in front of the background), and, for a patch that came at least 5% nearer (an approaching
 /// occluder, seen larger than before), strata whose content is 5% farther.
 // trc's splatting of moved patches (docs/algorithms.md §1.5, step 4).
-void splat(HemisphereStrata &h, std::vector<bool> &filled, const std::vector<bool> &empty, const MovedStratum &m, const Point3f &pNext,
-           const Frame &frameNext, float minDistance) {
+void splat(HemisphereStrata &h, std::vector<bool> &filled, const std::vector<bool> &empty, const std::vector<Vector3f> &centres,
+           const MovedStratum &m, const Point3f &pNext, const Frame &frameNext, float minDistance) {
     if (!m.hit || !(m.patchRadius > 0.0f)) return;
     const Vector3f local = frameNext.toLocal(m.next - pNext);
     const float d = std::max(local.norm(), minDistance);
@@ -74,7 +74,7 @@ void splat(HemisphereStrata &h, std::vector<bool> &filled, const std::vector<boo
         for (int k = k0 - dk; k <= k0 + dk; ++k) {
             const int kk = ((k % h.N) + h.N) % h.N;
             const size_t s = h.index(j, kk);
-            if (s == centre || strataDirection(layout, j, kk).cast<float>().dot(dir) < cosRho) continue;
+            if (s == centre || centres[s].dot(dir) < cosRho) continue;
             const bool write = empty[s] ? (!filled[s] || d < h.distance[s]) : d < (approaching ? 0.95f : 0.67f) * h.distance[s];
             if (!write) continue;
             h.radiance[s] = m.radiance;
@@ -90,9 +90,10 @@ HemisphereStrata reprojectStrata(const StrataLayout &layout, const std::vector<M
     HemisphereStrata h(layout.M, layout.N, layout.kind);
     const float inf = std::numeric_limits<float>::infinity();
     std::vector<bool> filled(h.dirs.size(), false);
+    std::vector<Vector3f> centres(h.dirs.size()); // the strata's centre directions, made once for every splat
     for (int j = 0; j < h.M; ++j)
         for (int k = 0; k < h.N; ++k) {
-            h.dirs[h.index(j, k)] = strataDirection(layout, j, k).cast<float>();
+            centres[h.index(j, k)] = h.dirs[h.index(j, k)] = strataDirection(layout, j, k).cast<float>();
             h.distance[h.index(j, k)] = inf;
         }
     // Misses stay in their stratum, as light from infinitely far away.
@@ -120,7 +121,7 @@ HemisphereStrata reprojectStrata(const StrataLayout &layout, const std::vector<M
         for (size_t i = 0; i < e.size(); ++i) e[i] = !filled[i];
         return e;
     }();
-    for (const MovedStratum &m : moved) splat(h, filled, empty, m, pNext, frameNext, minDistance);
+    for (const MovedStratum &m : moved) splat(h, filled, empty, centres, m, pNext, frameNext, minDistance);
     fillHoles(h, filled);
     return h;
 }
@@ -132,12 +133,18 @@ Similarity objectStep(const Scene &scene, uint32_t object, int t) {
 
 std::vector<MovedStratum> moveGather(const Scene &scene, const GatherTrace &trace, int t) {
     std::vector<MovedStratum> out(trace.hits.size());
+    uint32_t stepObject = std::numeric_limits<uint32_t>::max(); // the object `step` is of: neighbouring hits mostly share one
+    Similarity step;
     for (size_t i = 0; i < trace.hits.size(); ++i) {
         const Hit &h = trace.hits[i];
         out[i].radiance = trace.strata.radiance[i];
         if (!(h.t < std::numeric_limits<float>::infinity())) continue;
         out[i].hit = true;
-        out[i].next = objectStep(scene, h.object, t).point(h.p);
+        if (h.object != stepObject) {
+            stepObject = h.object;
+            step = objectStep(scene, h.object, t);
+        }
+        out[i].next = step.point(h.p);
         const Vector3f d = trace.strata.dirs[i];
         const StrataLayout layout = trace.strata.layout();
         out[i].distance = trace.strata.distance[i];

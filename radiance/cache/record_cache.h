@@ -31,7 +31,8 @@ void neighborClamp(RecordSupport &fresh, RecordSupport &old);
 
 template <class Record> class RecordCache {
 public:
-    RecordCache(const Eigen::AlignedBox3f &sceneBounds, const CacheSettings &settings) : settings_(settings), octree_(sceneBounds) {}
+    RecordCache(const Eigen::AlignedBox3f &sceneBounds, const CacheSettings &settings)
+        : settings_(settings), octree_(sceneBounds), clampOctree_(sceneBounds) {}
 
     /// Adds a record whose radius, rMin, rMax are set; applies neighbor clamping (when the settings ask for it
     /// and clamp is true: records carried over from earlier frames were clamped when they were made). Returns its index.
@@ -39,7 +40,7 @@ public:
         if (clamp && settings_.neighborClamping) {
             // Records whose centres lie within the new record's radius, and those whose radius covers the new record.
             std::vector<uint32_t> near = octree_.queryBall(record.p, record.unclampedRadius);
-            octree_.lookup(record.p, [&](uint32_t id) { near.push_back(id); });
+            clampOctree_.lookup(record.p, [&](uint32_t id) { near.push_back(id); });
             std::sort(near.begin(), near.end());
             near.erase(std::unique(near.begin(), near.end()), near.end());
             for (uint32_t id : near) {
@@ -48,9 +49,10 @@ public:
             }
         }
         const uint32_t id = uint32_t(records_.size());
-        // Stored over max(R, reach): lookups at a new record's position then also find the records
-        // whose radius (not only whose weighted reach) covers it, as neighbor clamping needs.
-        octree_.insert(id, record.p, std::max(std::max(record.radius, record.unclampedRadius), recordReach(record, kappa())));
+        // Lookups see the records within their reach R a, the only ones that can weigh above 0 (a radius only
+        // shrinks later, under neighbor clamping); neighbor clamping needs those whose radius covers a point.
+        octree_.insert(id, record.p, recordReach(record, kappa()));
+        if (settings_.neighborClamping) clampOctree_.insert(id, record.p, std::max(record.radius, record.unclampedRadius));
         records_.push_back(std::move(record));
         return id;
     }
@@ -84,7 +86,8 @@ public:
 private:
     CacheSettings settings_;
     std::vector<Record> records_;
-    RecordOctree octree_;
+    RecordOctree octree_;      ///< over each record's reach R a (recordReach): the records a lookup may weigh above 0
+    RecordOctree clampOctree_; ///< over max(R, unclamped R): the records whose radius covers a point (neighbor clamping)
 };
 
 } // namespace trc

@@ -21,10 +21,15 @@ void RecordOctree::insert(uint32_t id, const Point3f &centre, float reach) {
     }
     const Vector3f lo = centre - origin_ - Vector3f::Constant(reach), hi = centre - origin_ + Vector3f::Constant(reach);
     if ((lo.array() > size_).any() || (hi.array() < 0.0f).any()) {
-        root_->ids.push_back(id); // outside the root cube
+        root_->entries.push_back(entry(id, centre, reach)); // outside the root cube
         return;
     }
     insertAt(*root_, origin_, size_, 0, depth, id, centre, reach);
+}
+
+RecordOctree::Entry RecordOctree::entry(uint32_t id, const Point3f &centre, float reach) {
+    const float r = reach * (1.0f + 1e-5f);
+    return Entry{centre, r * r, id};
 }
 
 /// True when the cube [lo, lo + size]^3 overlaps the axis-aligned box of the ball (c, r).
@@ -43,7 +48,7 @@ std::vector<uint32_t> RecordOctree::queryBall(const Point3f &c, float radius) co
 }
 
 void RecordOctree::collect(const Node &node, const Point3f &lo, float size, const Point3f &c, float radius, std::vector<uint32_t> &out) const {
-    out.insert(out.end(), node.ids.begin(), node.ids.end());
+    for (const Entry &e : node.entries) out.push_back(e.id);
     const float half = 0.5f * size;
     for (int child = 0; child < 8; ++child) {
         if (!node.children[size_t(child)]) continue;
@@ -56,7 +61,7 @@ void RecordOctree::collect(const Node &node, const Point3f &lo, float size, cons
 
 void RecordOctree::insertAt(Node &node, const Point3f &lo, float size, int depth, int targetDepth, uint32_t id, const Point3f &c, float reach) {
     if (depth == targetDepth) {
-        node.ids.push_back(id);
+        node.entries.push_back(entry(id, c, reach));
         return;
     }
     const float half = 0.5f * size;

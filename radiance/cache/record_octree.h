@@ -1,8 +1,9 @@
 // An octree over spherical record extents (centre, reach), as in Mitsuba's
 // irradiance cache: each record is stored in every node, at the depth whose
 // cell size is at least twice its reach, that its extent overlaps; a lookup
-// walks the single root-to-leaf path of the query point, so it sees every
-// record whose extent may contain the point, each once.
+// walks the single root-to-leaf path of the query point and calls back for
+// the records whose extent contains the point, each once (a node keeps each
+// record's centre and reach beside its id, so the test reads no record).
 #pragma once
 
 #include "core/util/math.h"
@@ -20,14 +21,15 @@ public:
     explicit RecordOctree(const Eigen::AlignedBox3f &bounds, int maxDepth = 16);
 
     void insert(uint32_t id, const Point3f &centre, float reach);
-    /// Calls visit(id) for every record whose cell contains p (a superset of
-    /// the records whose extent contains p).
+    /// Calls visit(id) for every record whose extent (its ball, widened by a relative 1e-5 against rounding)
+    /// contains p, in insertion order per node from the root down.
     template <class F> void lookup(const Point3f &p, F &&visit) const {
         const Node *node = root_.get();
         Point3f lo = origin_;
         float size = size_;
         while (node) {
-            for (uint32_t id : node->ids) visit(id);
+            for (const Entry &e : node->entries)
+                if ((p - e.centre).squaredNorm() <= e.reach2) visit(e.id);
             size *= 0.5f;
             int child = 0;
             for (int a = 0; a < 3; ++a)
@@ -44,10 +46,16 @@ public:
     size_t nodeCount() const { return nodes_; }
 
 private:
+    struct Entry {
+        Point3f centre;
+        float reach2; ///< (reach (1 + 1e-5))^2; NaN for a NaN reach, which no lookup then sees
+        uint32_t id;
+    };
     struct Node {
-        std::vector<uint32_t> ids;
+        std::vector<Entry> entries;
         std::array<std::unique_ptr<Node>, 8> children;
     };
+    static Entry entry(uint32_t id, const Point3f &centre, float reach);
     void collect(const Node &node, const Point3f &lo, float size, const Point3f &c, float radius, std::vector<uint32_t> &out) const;
     void insertAt(Node &node, const Point3f &lo, float size, int depth, int targetDepth, uint32_t id, const Point3f &c, float reach);
 

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <algorithm>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -218,12 +219,56 @@ TEST_CASE("record octree lookups see every record whose extent holds the point",
                 CHECK(seen.count(i) == 1);
             }
         }
-        for (uint32_t id : seen) CHECK(seen.count(id) == 1); // each record at most once on the path
+        for (uint32_t id : seen) {
+            CHECK(seen.count(id) == 1); // each record at most once on the path
+            CHECK((centres[id] - p).norm() <= reach[id] * 1.0001f); // and only records whose extent holds p
+        }
         const float radius = 0.2f * rng.nextFloat();
         const std::vector<uint32_t> ball = tree.queryBall(p, radius);
         for (uint32_t i = 0; i < centres.size(); ++i)
             if ((centres[i] - p).norm() < radius) CHECK(std::binary_search(ball.begin(), ball.end(), i));
     }
+}
+
+TEST_CASE("a cache lookup weighs exactly the records a scan of every record finds usable", "[irradiance][octree]") {
+    // Records of many radii, unclamped radii up to 4x larger (as the screen-space clamp leaves them), normals
+    // within 4 degrees of +z, inserted with neighbor clamping; queries near and between them. The octree may
+    // only skip records whose weight is 0, for every accuracy and both weights (the reach is R a, docs/algorithms.md §5).
+    for (const WeightKind kind : {WeightKind::KappaMax, WeightKind::Ward})
+        for (const float accuracy : {0.5f, 1.0f, 2.0f}) {
+            CacheSettings settings;
+            settings.accuracy = accuracy;
+            settings.weight = kind;
+            IrradianceCache cache(Eigen::AlignedBox3f(Point3f(-1, -1, -1), Point3f(1, 1, 1)), settings);
+            PCG32 rng(7, uint64_t(accuracy * 10) + 100 * int(kind));
+            auto normal = [&] {
+                const Vector3f v(0.1f * rng.nextFloat() - 0.05f, 0.1f * rng.nextFloat() - 0.05f, 1.0f);
+                return Normal3f(v.normalized());
+            };
+            for (int i = 0; i < 800; ++i) {
+                IrradianceRecord r = recordAt(Point3f(2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 0.1f * rng.nextFloat()), normal(),
+                                              0.01f + 0.2f * std::pow(rng.nextFloat(), 2.0f));
+                r.unclampedRadius = r.radius * (1.0f + 3.0f * rng.nextFloat());
+                r.rMax = r.radius;
+                cache.insert(r);
+            }
+            long usable = 0;
+            for (int q = 0; q < 3000; ++q) {
+                const Point3f p(2.2f * rng.nextFloat() - 1.1f, 2.2f * rng.nextFloat() - 1.1f, 0.1f * rng.nextFloat());
+                const Normal3f n = normal();
+                std::vector<std::pair<uint32_t, float>> seen, scan;
+                cache.forEachUsable(p, n, [&](uint32_t id, const IrradianceRecord &, float w) { seen.emplace_back(id, w); });
+                for (uint32_t i = 0; i < cache.records().size(); ++i) {
+                    const float w = cache.weight(p, n, cache.records()[i]);
+                    if (w > 0.0f) scan.emplace_back(i, w);
+                }
+                std::sort(seen.begin(), seen.end());
+                INFO("accuracy " << accuracy << " query " << p.transpose());
+                CHECK(seen == scan);
+                usable += long(scan.size());
+            }
+            CHECK(usable > 500); // the queries do meet records (575 at accuracy 0.5 with Ward weights, up to thousands)
+        }
 }
 
 namespace {

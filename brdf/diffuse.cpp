@@ -18,4 +18,9 @@ float Diffuse::doPdf(const Vector3f &wi, const Vector3f &wo, BsdfLobe lobes) con
     return reflects(wi, wo, lobes) ? squareToCosineHemispherePdf(wi) : 0.0f;
 }
 
+Color3f Diffuse::doEvalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut, BsdfLobe lobes) const {
+    pdfOut = doPdf(wi, wo, lobes);
+    return doEval(wi, wo, lobes);
+}
+
 } // namespace trc

@@ -21,6 +21,8 @@ private:
     Color3f doEval(const Vector3f &wi, const Vector3f &wo, BsdfLobe lobes) const override;
     BsdfSample doSample(const Vector3f &wo, const Point2f &u, float uLobe, BsdfLobe lobes) const override;
     float doPdf(const Vector3f &wi, const Vector3f &wo, BsdfLobe lobes) const override;
+    /// Both at once, one virtual call (the base class default makes three) per light or BSDF sample.
+    Color3f doEvalPdf(const Vector3f &wi, const Vector3f &wo, float &pdfOut, BsdfLobe lobes) const override;
     /// True when the mask selects the lobe and both directions are above the surface.
     static bool reflects(const Vector3f &wi, const Vector3f &wo, BsdfLobe lobes) { return hasLobe(lobes, BsdfLobe::Diffuse) && bothAbove(wi, wo); }
 

@@ -14,19 +14,19 @@ Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const Path
                         PCG32 &rng, RayCounters &rays) {
     const Scene &scene = accel.scene();
     Color3f L = Color3f::Zero(), throughput = Color3f::Ones();
+    ShadingPoint sp = makeShadingPoint(scene, hit, -ray.d);
+    if (sp.material->isEmitter()) {
+        // Only the first hit counts emission in full; later vertices add it below, MIS-weighted.
+        if (countEmission) L += emitted(sp);
+        return L;
+    }
     for (int depth = 0;; ++depth) {
-        const ShadingPoint sp = makeShadingPoint(scene, hit, -ray.d);
-        if (sp.material->isEmitter()) {
-            // Only the first hit counts emission in full; later vertices add it below, MIS-weighted.
-            if (depth == 0 && countEmission) L += emitted(sp);
-            break;
-        }
         L += throughput * directLight(accel, emitters, sp, settings.mis, settings.lightSamples, rng, rays);
 
         // Continue along a BSDF sample. At the last bounce it only looks for emitters (MIS's BSDF half).
         const float uLobe = rng.nextFloat();
         const Point2f u(rng.nextFloat(), rng.nextFloat());
-        const BsdfSample bs = sp.material->bsdf->sample(sp.frame.toLocal(sp.wo), u, uLobe);
+        const BsdfSample bs = sp.material->bsdf->sample(sp.woLocal, u, uLobe);
         if (!bs.valid()) break;
         const Vector3f wi = sp.frame.toWorld(bs.wi);
         if (wi.dot(sp.ng) <= 0.0f) break;
@@ -37,7 +37,8 @@ Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const Path
         ++rays.indirect;
         if (!accel.intersect(ray, hit)) break;
 
-        const ShadingPoint next = makeShadingPoint(scene, hit, -wi);
+        // The next vertex, shaded once: here for its emission, at the loop's top for what it reflects.
+        ShadingPoint next = makeShadingPoint(scene, hit, -wi);
         if (next.material->isEmitter()) {
             if (settings.mis) {
                 const float cosLight = next.hit.ng.dot(-wi);
@@ -52,6 +53,7 @@ Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const Path
             if (rng.nextFloat() >= q) break;
             throughput /= q;
         }
+        sp = next;
     }
     return L;
 }

@@ -11,6 +11,7 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f
     const bool flip = hit.ng.dot(wo) < 0.0f;
     sp.ng = flip ? Normal3f(-hit.ng) : hit.ng;
     sp.frame = Frame(flip ? Normal3f(-hit.ns) : hit.ns);
+    sp.woLocal = sp.frame.toLocal(wo);
     return sp;
 }
 
@@ -23,7 +24,7 @@ Color3f ShadingPoint::bsdfCosPdf(const Vector3f &wi, float &pdf) const {
     pdf = 0.0f;
     if (wi.dot(ng) <= 0.0f) return Color3f::Zero();
     const Vector3f wiL = frame.toLocal(wi);
-    return material->bsdf->evalPdf(wiL, frame.toLocal(wo), pdf) * std::max(0.0f, wiL.z());
+    return material->bsdf->evalPdf(wiL, woLocal, pdf) * std::max(0.0f, wiL.z());
 }
 
 Color3f ShadingPoint::bsdfCos(const Vector3f &wi) const {

@@ -15,6 +15,7 @@ struct ShadingPoint {
     Frame frame;              ///< shading frame, n on the side of wo (two-sided materials)
     Normal3f ng;              ///< geometric normal on the side of wo
     Vector3f wo;              ///< toward the viewer, world space
+    Vector3f woLocal;         ///< wo in the shading frame (the BSDF queries' wo)
     const Material *material = nullptr;
     size_t materialIndex = 0; ///< of material in Scene::materials
 

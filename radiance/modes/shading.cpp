@@ -17,7 +17,7 @@ enum class SampledPart { Diffuse, Glossy, Full };
 /// the diffuse part by cosine sampling, the others by BSDF sampling (glossy: of the glossy lobe alone).
 Color3f sampledIndirect(const FrameContext &c, const ShadingPoint &sp, SampledPart part, PCG32 &rng, RayCounters &rays) {
     const Bsdf &bsdf = *sp.material->bsdf;
-    const Vector3f woLocal = sp.frame.toLocal(sp.wo);
+    const Vector3f &woLocal = sp.woLocal;
     Vector3f wiLocal;
     Color3f weight;
     const Point2f u(rng.nextFloat(), rng.nextFloat());
@@ -112,7 +112,7 @@ struct IndirectShader {
         float *local = scratch.data(), *work = scratch.data() + count;
         const RadianceInterpolation in =
             timedLookup(lookups.radiance, [&] { return caches.radiance.interpolate(sp.hit.p, sp.frame, table.order, local, work, lookups.rotation); });
-        if (in.weightSum > 0.0f) return outgoingRadiance(local, table, sp.frame.toLocal(sp.wo), work);
+        if (in.weightSum > 0.0f) return outgoingRadiance(local, table, sp.woLocal, work);
         ++lookups.radiance.fallbacks;
         return std::nullopt;
     }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The accuracy–time study: every mode and setting of trc against a converged reference, per scene.
 
-    tools/study [--quick] [--scenes A.json,B.json] [--out DIR] [--cache-dir DIR] [--trc PATH]
+    tools/study [--quick | --production] [--scenes A.json,B.json] [--out DIR] [--cache-dir DIR] [--trc PATH]
         [--frames A:B] [--resolution WxH] [--ref-spp N] [--variant V] [--no-mitsuba]
         [--keep-frames] [--dry-run] [--quiet]
 
@@ -44,6 +44,14 @@ as trc's PNG previews (no 8-bit rounding); records = the sum of stats.json recor
 (0 for pt); peak_rss_mb = stats.json's (empty for Mitsuba).
 
 Options and defaults:
+  --production      the sizes users render: 256 px wide, frames 0:19, errors measured on frames 0:1 and 18:19
+                    against a Mitsuba 3 reference at 1024 spp (no trc reference; relmse is against Mitsuba),
+                    pt and Mitsuba at spp 4,16,64,256 rendering only those four frames (their seconds: the
+                    per-frame mean times 20), radiance off at spp 4, radiance interpolated at spp 1,2,4,16,
+                    the sweeps accuracy 0.5,2 and sh-order 8,12 (policy lowest) and 4,12 (policy fixed) at spp 4,
+                    on glossy-spheres, moving-light, flythrough, diffuse-room; plus glossy-spheres at 512 px
+                    wide (frames 0:19, measured on 18:19; pt and Mitsuba 16,64,256, radiance interpolated 1,4,16).
+                    About an hour on 2 cores (default: off)
   --quick           48 px wide, frames 0:5 (ghosting: 18:23, where its sphere starts to move),
                     --ref-spp 64, the reduced grid above; 2-2.5 minutes on 2 shared cores
   --scenes LIST     comma-separated scene files (default: scenes/glossy-spheres.json,
@@ -117,6 +125,24 @@ FULL = {
                "sh_order": [4, 8, 12], "sh_order_fixed": [4, 8, 12, 20], "hemisphere": [8, 16]},
     "mitsuba_spp": [1, 2, 4, 8, 16, 32, 64],
     "scene_frames": {"glossy-spheres": (0, 59), "ghosting": (0, 39)},
+}
+# The production preset (--production): the sizes users render. Errors are measured on pairs of consecutive frames
+# (the first two and the last two: the cold start and the oldest records), against a Mitsuba 3 reference of those
+# frames only; pt and Mitsuba need no history, so they render only those frames and their sequence time is the
+# per-frame mean times the frames. The cached runs render every frame. One 512-px point on glossy-spheres.
+PRODUCTION = {
+    "width": 256, "frames": (0, 19), "ref_spp": 1024, "eval": "ends", "reference": "mitsuba",
+    "modes": ["radiance"], "temporals": ["off", "interpolated"], "auto_runs": False,
+    "pt_spp": [4, 16, 64, 256],
+    "cache_spp": [4], "extra_spp": {"interpolated": [1, 2, 16]}, "sweep_spp": 4,
+    "sweeps": {"accuracy": [0.5, 2], "sh_order": [8, 12], "sh_order_fixed": [4, 12]},
+    "mitsuba_spp": [4, 16, 64, 256],
+    "scene_frames": {},
+    "scenes": ["scenes/glossy-spheres.json", "scenes/moving-light.json", "scenes/flythrough.json",
+               "scenes/diffuse-room.json"],
+    "large": {"scene": "scenes/glossy-spheres.json", "width": 512, "eval_pairs": 1, "pt_spp": [16, 64, 256],
+              "temporals": ["interpolated"],
+              "cache_spp": [], "extra_spp": {"interpolated": [1, 4, 16]}, "sweeps": {}, "mitsuba_spp": [16, 64, 256]},
 }
 QUICK = {
     "width": 48, "frames": (0, 5), "ref_spp": 64,
@@ -257,9 +283,12 @@ def plot_value(setting, value):
 class Scene:
     """A scene file, what trc info says about it, and the frames and resolution the study uses."""
 
-    def __init__(self, path, args, grid, trc):
+    def __init__(self, path, args, grid, trc, large=None):
         self.path = path
         self.name = os.path.splitext(os.path.basename(path))[0]
+        self.grid = dict(grid, **large) if large else grid  # the large point's runs replace the preset's
+        if large:
+            self.name += f"-{large['width']}"
         if not os.path.isfile(path):
             raise InputError(f"{path}: no such scene file")
         try:
@@ -284,7 +313,15 @@ class Scene:
             b = min(b, self.n_frames - 1)
             self.frames = (min(a, b), b)
         w, h = self.info["resolution"]
-        self.resolution = args.resolution or (grid["width"], max(1, int(round(grid["width"] * h / w))))
+        width = self.grid["width"]
+        self.resolution = (args.resolution if args.resolution and not large
+                           else (width, max(1, int(round(width * h / w)))))
+        frames = self.frame_list
+        if grid.get("eval") == "ends" and len(frames) >= 4:
+            pairs = [frames[:2], frames[-2:]]
+            self.eval_runs = pairs[-self.grid.get("eval_pairs", 2):]
+        else:
+            self.eval_runs = [frames]
         self.render_block = self.json.get("render", {}) if isinstance(self.json.get("render"), dict) else {}
         self.mitsuba_reason = None
         if args.no_mitsuba:
@@ -307,6 +344,20 @@ class Scene:
     @property
     def frame_list(self):
         return list(range(self.frames[0], self.frames[1] + 1))
+
+    @property
+    def eval_frames(self):
+        """The frames errors are measured on (every frame, except in --production)."""
+        return [f for run in self.eval_runs for f in run]
+
+    @property
+    def eval_text(self):
+        return ", ".join(f"{r[0]}:{r[-1]}" for r in self.eval_runs)
+
+    @property
+    def eval_only(self):
+        """Whether pt and Mitsuba render only the measured frames (their time scaled to the sequence)."""
+        return len(self.eval_frames) < len(self.frame_list)
 
 
 # ---------------------------------------------------------------- the plan
@@ -331,6 +382,8 @@ class Run:
         """Rough relative cost, for the ETA only."""
         w, h = self.scene.resolution
         k = w * h * len(self.scene.frame_list) / (96 * 96 * 30)
+        if self.mode in ("mitsuba", "pt"):
+            k *= len(self.scene.eval_frames) / len(self.scene.frame_list)
         if self.mode == "mitsuba":
             return k * (0.33 * self.spp + 1.5)
         if self.mode == "pt":
@@ -361,24 +414,25 @@ def effective_default(scene, setting, defaults):
     return as_number(defaults.get(opt))
 
 
-def plan(scenes, grid, defaults):
+def plan(scenes, defaults):
     """Per scene: (runs, notes), notes being what was not run and why."""
     out = []
     for sc in scenes:
+        grid = sc.grid
         runs, notes = [], []
         for spp in grid["pt_spp"]:
             runs.append(Run(sc, "pt", "", spp, "pt"))
-        modes = ["diffuse", "radiance"] if sc.glossy else ["radiance"]
-        if not sc.glossy:
+        modes = [m for m in grid.get("modes", ["diffuse", "radiance"]) if sc.glossy or m == "radiance"]
+        if not sc.glossy and "diffuse" in grid.get("modes", ["diffuse"]):
             notes.append("no diffuse-mode runs: the scene has no glossy materials, so radiance mode is diffuse mode "
                          "(irradiance records only; bit-identical images)")
         for mode in modes:
-            for t in TEMPORALS:
+            for t in grid.get("temporals", TEMPORALS):
                 spps = grid["cache_spp"] + (grid["extra_spp"].get(t, []) if mode == "radiance" else [])
                 for spp in spps:
                     runs.append(Run(sc, mode, t, spp, "grid"))
         if sc.auto.get("never_expire"):
-            for spp in grid["cache_spp"] + grid["extra_spp"].get("interpolated", []):
+            for spp in (grid["cache_spp"] + grid["extra_spp"].get("interpolated", [])) * grid.get("auto_runs", True):
                 runs.append(Run(sc, "radiance", "auto", spp, "grid"))
         else:
             notes.append(f"no --temporal auto runs: trc's auto plan here is {sc.auto.get('mode', '?')} "
@@ -405,13 +459,25 @@ def plan(scenes, grid, defaults):
 # ---------------------------------------------------------------- references
 
 def ref_key(sc, renderer, spp, seed, extra=""):
-    h = hashlib.sha1(json.dumps([sha1_file(sc.path), renderer, sc.frames, sc.resolution, spp, seed, extra]).encode())
+    frames = sc.frames if not sc.eval_only else [sc.frames, sc.eval_frames]
+    h = hashlib.sha1(json.dumps([sha1_file(sc.path), renderer, frames, sc.resolution, spp, seed, extra]).encode())
     return f"{renderer}-{sc.res_text}-f{sc.frames[0]}-{sc.frames[1]}-spp{spp}-seed{seed}-{h.hexdigest()[:10]}"
 
 
 def complete(folder, sc):
     return os.path.isfile(os.path.join(folder, "done.json")) and all(
-        os.path.isfile(frame_path(folder, f)) for f in sc.frame_list)
+        os.path.isfile(frame_path(folder, f)) for f in sc.eval_frames)
+
+
+def trc_frames(args, sc, out, spp, seed, extra=()):
+    """trc render of the measured frames into out, one call per run of consecutive frames; the stats.json of each."""
+    stats = []
+    for frames in sc.eval_runs:
+        cmd = [args.trc, "render", sc.path, "--quiet", "--out", out, "--mode", "pt", "--spp", str(spp), "--seed", str(seed),
+               "--frames", f"{frames[0]}:{frames[-1]}", "--resolution", sc.res_text] + list(extra)
+        run_command(cmd)
+        stats.append(json.load(open(os.path.join(out, "stats.json"))))
+    return stats
 
 
 def trc_reference(args, sc, spp, seed):
@@ -421,18 +487,16 @@ def trc_reference(args, sc, spp, seed):
         return folder, True
     tmp = folder + ".partial"
     shutil.rmtree(tmp, ignore_errors=True)
-    cmd = [args.trc, "render", sc.path, "--quiet", "--out", tmp, "--mode", "pt", "--spp", str(spp), "--seed", str(seed),
-           "--frames", sc.frames_text, "--resolution", sc.res_text]
-    run_command(cmd)
-    st = json.load(open(os.path.join(tmp, "stats.json")))
-    write_atomic(os.path.join(tmp, "done.json"), json.dumps({"command": cmd, "seconds": st["total_seconds"]}) + "\n")
+    stats = trc_frames(args, sc, tmp, spp, seed)
+    write_atomic(os.path.join(tmp, "done.json"), json.dumps({"frames": sc.eval_frames, "spp": spp, "seed": seed,
+                                                            "seconds": sum(st["total_seconds"] for st in stats)}) + "\n")
     shutil.rmtree(folder, ignore_errors=True)
     os.replace(tmp, folder)
     return folder, False
 
 
 def mitsuba_sequence(args, sc, spp, seed, out):
-    """Renders the frames with Mitsuba 3 into out/frame_NNNN.exr; returns the timed seconds (see the docstring)."""
+    """Renders the measured frames with Mitsuba 3 into out/frame_NNNN.exr; returns the timed seconds (see the docstring)."""
     try:
         return _mitsuba_sequence(args, sc, spp, seed, out)
     except ms.InputError:
@@ -443,11 +507,11 @@ def mitsuba_sequence(args, sc, spp, seed, out):
 
 
 def _mitsuba_sequence(args, sc, spp, seed, out):
-    first = sc.frames[0]
+    first = sc.eval_frames[0]
     mi, scene, _ = ms.load_frame(sc.path, first, spp, None, sc.resolution, seed, args.variant)
     ms.render_loaded(mi, scene, spp, seed)  # warm-up, untimed: the first JIT compile
     seconds = 0.0
-    for f in sc.frame_list:
+    for f in sc.eval_frames:
         start = time.perf_counter()
         mi, scene, _ = ms.load_frame(sc.path, f, spp, None, sc.resolution, seed, args.variant)
         image, _ = ms.render_loaded(mi, scene, spp, seed)
@@ -474,6 +538,29 @@ def mitsuba_reference(args, sc, spp, seed):
 
 def trc_diff(args, test, ref):
     return json.loads(run_command([args.trc, "diff", test, ref, "--json"]).stdout)
+
+
+def eval_diff(args, sc, test, ref):
+    """trc diff of the measured frames: {mean_relmse, flicker, max_jump_test}, means over the runs of consecutive
+    frames (so flicker never spans a gap), each run diffed in a folder of links to its frames."""
+    if not sc.eval_only:
+        return trc_diff(args, test, ref)
+    parts = []
+    for frames in sc.eval_runs:
+        dirs = []
+        for side, src in (("test", test), ("ref", ref)):
+            d = os.path.join(test, f"eval-{frames[0]}-{side}")
+            shutil.rmtree(d, ignore_errors=True)
+            os.makedirs(d)
+            for f in frames:
+                os.symlink(frame_path(src, f), frame_path(d, f))
+            dirs.append(d)
+        parts.append(trc_diff(args, *dirs))
+        for d in dirs:
+            shutil.rmtree(d)
+    return {"mean_relmse": float(np.mean([p["mean_relmse"] for p in parts])),
+            "flicker": float(np.mean([p["flicker"] for p in parts])),
+            "max_jump_test": max(p["max_jump_test"] for p in parts), "parts": parts}
 
 
 def relmse_ldr(test, ref):
@@ -506,8 +593,16 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
                resolution=sc.res_text, group=run.group, run=os.path.relpath(out, args.out))
     stats = None
     start = time.perf_counter()
+    scale = len(sc.frame_list) / len(sc.eval_frames)  # pt and Mitsuba: the measured frames' time, per sequence
     if run.mode == "mitsuba":
-        row["seconds"] = mitsuba_sequence(args, sc, run.spp, 0, out)
+        row["seconds"] = mitsuba_sequence(args, sc, run.spp, 0, out) * scale
+    elif run.mode == "pt" and sc.eval_only:
+        parts = trc_frames(args, sc, out, run.spp, 0)
+        row["trc_total_seconds"] = sum(st["total_seconds"] for st in parts) * scale
+        row["seconds_shading_plan"] = 0.0
+        row["seconds"] = row["trc_total_seconds"]
+        row["peak_rss_mb"] = max(st.get("peak_rss_mb", 0) for st in parts)
+        row["records"] = 0
     else:
         cmd = [args.trc, "render", sc.path, "--quiet", "--out", out, "--mode", run.mode, "--spp", str(run.spp),
                "--frames", sc.frames_text, "--resolution", sc.res_text]
@@ -531,12 +626,12 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
             row["temporal_resolved"] = t.get("mode", run.temporal) + (" (never expire)" if t.get("never_expire") else "")
             row["records_alive_mean"] = float(np.mean([f.get("records_alive", 0) for f in stats["frames"]]))
     row["process_seconds"] = time.perf_counter() - start
-    d = trc_diff(args, out, ref_dir)
+    d = eval_diff(args, sc, out, ref_dir)
     write_atomic(os.path.join(out, "diff.json"), json.dumps(d) + "\n")
     row.update(relmse=d["mean_relmse"], flicker=d["flicker"], max_jump=d["max_jump_test"])
     if mi_ref_dir:
-        row["relmse_vs_mitsuba"] = trc_diff(args, out, mi_ref_dir)["mean_relmse"]
-    row["flip"], row["relmse_ldr"] = image_metrics(out, refs, sc.frame_list)
+        row["relmse_vs_mitsuba"] = eval_diff(args, sc, out, mi_ref_dir)["mean_relmse"]
+    row["flip"], row["relmse_ldr"] = image_metrics(out, refs, sc.eval_frames)
     if not args.keep_frames:
         for name in os.listdir(out):
             if name.startswith("frame_") and (name.endswith(".exr") or name.endswith(".png")):
@@ -598,18 +693,20 @@ def front_of(rows, key="relmse"):
     return sp.pareto_front([(r["seconds"], r[key], r) for r in rows if r.get(key) and r[key] > 0])
 
 
-def headline_lines(cached, competitors, headline_spp):
-    """Table rows: each cached run against each competitor family at equal error and equal time."""
-    lines = ["| cached run | s | relMSE | flicker | vs | their s at equal error | speed-up | their relMSE at equal time | "
+def headline_lines(cached, competitors, headline_spp, key="relmse"):
+    """Table rows: each cached run against each competitor family at equal error and equal time, the error being
+    column `key` (relmse or flip)."""
+    name_of = {"relmse": "relMSE", "flip": "FLIP"}[key]
+    lines = [f"| cached run | s | {name_of} | flicker | vs | their s at equal error | speed-up | their {name_of} at equal time | "
              "error ratio (theirs/cached) | flicker ratio (theirs/cached, equal time) |",
              "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|"]
     for c in cached:
         for name, rows in competitors:
-            front = front_of(rows)
+            front = front_of(rows, key)
             if not front:
                 lines.append(f"| | | | | {name} | no runs | | | | |")
                 continue
-            t_eq, side, bound = equal_error(front, c["relmse"])
+            t_eq, side, bound = equal_error(front, c[key])
             if t_eq is not None:
                 ee = f"{fmt_num(t_eq)} | {t_eq / c['seconds']:.2f}×"
             elif side == "slowest":
@@ -620,13 +717,13 @@ def headline_lines(cached, competitors, headline_spp):
                       f"< {bound / c['seconds']:.2f}×")
             e_eq, side, bound = equal_time(front, c["seconds"])
             if e_eq is not None:
-                et = f"{fmt_num(e_eq)} | {e_eq / c['relmse']:.2f}"
+                et = f"{fmt_num(e_eq)} | {e_eq / c[key]:.2f}"
             elif side == "fastest":
                 et = (f"≥ {fmt_num(bound)} (beyond the sampled range: their fastest takes {fmt_num(front[0][0])} s) | "
-                      f"≥ {bound / c['relmse']:.2f}")
+                      f"≥ {bound / c[key]:.2f}")
             else:
                 et = (f"≤ {fmt_num(bound)} (beyond the sampled range: their slowest takes {fmt_num(front[-1][0])} s) | "
-                      f"≤ {bound / c['relmse']:.2f}")
+                      f"≤ {bound / c[key]:.2f}")
             ffront = front_of(rows, "flicker")
             fr = "-"
             if ffront and c["flicker"]:
@@ -638,7 +735,7 @@ def headline_lines(cached, competitors, headline_spp):
             label = f"{c['mode']} {c['temporal']} spp {c['spp']}"
             if c["spp"] == headline_spp:
                 label = f"**{label}**"
-            lines.append(f"| {label} | {fmt_num(c['seconds'])} | {fmt_num(c['relmse'])} | {fmt_num(c['flicker'])} | "
+            lines.append(f"| {label} | {fmt_num(c['seconds'])} | {fmt_num(c[key])} | {fmt_num(c['flicker'])} | "
                          f"{name} | {ee} | {et} | {fr} |")
     return lines
 
@@ -697,11 +794,31 @@ def setting_table(rows, grid, defaults):
     return lines, status
 
 
+def speed_lines(pt, mitsuba, n_frames):
+    """trc pt against Mitsuba 3 at equal spp: seconds per frame and their ratio."""
+    mi = {r["spp"]: r for r in mitsuba}
+    both = [r for r in sorted(pt, key=lambda r: r["spp"]) if r["spp"] in mi]
+    if not both:
+        return []
+    L = ["", "trc pt against Mitsuba 3 at equal spp (seconds per frame; Mitsuba's after its warm-up compile):", "",
+         "| spp | trc pt s/frame | Mitsuba s/frame | trc / Mitsuba | trc relMSE | Mitsuba relMSE |", "|---:|---:|---:|---:|---:|---:|"]
+    for r in both:
+        m = mi[r["spp"]]
+        L.append(f"| {r['spp']} | {fmt_num(r['seconds'] / n_frames)} | {fmt_num(m['seconds'] / n_frames)} | "
+                 f"{r['seconds'] / m['seconds']:.2f} | {fmt_num(r['relmse'])} | {fmt_num(m['relmse'])} |")
+    return L
+
+
 def scene_summary(sc, rows, notes, grid, defaults, refs):
     L = [f"## {sc.name} (`{sc.path}`)", ""]
     ref_dir, ref_cached, mi_ref, mi_cached, ref_vs_mi = refs
+    ref_name = {"trc": "trc pt", "mitsuba": "Mitsuba 3 pt"}[references(sc)[0]]
     L.append(f"Frames {sc.frames_text} ({len(sc.frame_list)}), {sc.res_text}, the scene's bounces; "
-             f"reference: trc pt at {grid['ref_spp']} spp, seed {REF_SEED} (`{ref_dir}`{', cached' if ref_cached else ''}).")
+             f"reference: {ref_name} at {grid['ref_spp']} spp, seed {REF_SEED} (`{ref_dir}`{', cached' if ref_cached else ''}).")
+    if sc.eval_only:
+        L.append(f"Errors are measured on frames {sc.eval_text} (each a run of consecutive frames, so flicker is measured "
+                 f"within it); pt and Mitsuba render only those frames, and their seconds are the per-frame mean times "
+                 f"{len(sc.frame_list)} frames. The cached runs render all {len(sc.frame_list)} frames.")
     if mi_ref:
         L.append(f"Mitsuba 3 reference at {grid['ref_spp']} spp, seed {REF_SEED} (`{mi_ref}`{', cached' if mi_cached else ''}); "
                  f"trc's reference against it: relMSE {fmt_num(ref_vs_mi)} (noise of both plus any disagreement; "
@@ -727,6 +844,9 @@ def scene_summary(sc, rows, notes, grid, defaults, refs):
              f"the cached run's time / cached flicker. The headline row (bold) is spp {grid['sweep_spp']}, the sweeps' spp.")
     L.append("")
     L += headline_lines(cached, comps, grid["sweep_spp"])
+    L += ["", "The same in FLIP (equal FLIP instead of equal relMSE):", ""]
+    L += headline_lines(cached, comps, grid["sweep_spp"], "flip")
+    L += speed_lines(pt, fam_rows(rows, "mitsuba"), len(sc.frame_list))
     auto = sorted(fam_rows(rows, "radiance", "auto"), key=lambda r: r["spp"])
     if auto:
         L.append("")
@@ -817,7 +937,7 @@ def plots(args, sc, rows, stats_by_id):
     sp.metric_vs_time(rows, "flicker", "flicker (trc diff's temporal error)",
                       f"{sc.name}: flicker against time ({sc.frames_text}, {sc.res_text})", base + "-flicker.png")
     series = {}
-    spp = args.grid["sweep_spp"]
+    spp = sc.grid["sweep_spp"]
     for r in rows:
         if r["group"] == "grid" and r["mode"] in ("diffuse", "radiance") and r["spp"] == spp:
             series[(r["mode"], r["temporal"])] = stats_by_id[r["run"]]
@@ -832,7 +952,7 @@ def plots(args, sc, rows, stats_by_id):
     family = [r for r in rows if r["mode"] == "radiance" and r["temporal"] == "interpolated"]
     centre = [r for r in family if r["group"] == "grid" and r["spp"] == spp]
     panels = []
-    for setting in args.grid["sweeps"]:
+    for setting in sc.grid["sweeps"]:
         if setting == "sh_order_fixed":
             continue
         col = SETTINGS[setting][1]
@@ -857,7 +977,10 @@ def build_parser():
     p = Parser(prog=PROG, description="The accuracy–time study of trc's modes and settings: runs, results.csv, "
                                        "summary.md and plots (tools/README.md, section study).")
     p.add_argument("--quick", action="store_true", help="48 px wide, 6 frames, --ref-spp 64, the reduced grid (default: off)")
-    p.add_argument("--scenes", default=",".join(DEFAULT_SCENES), help="comma-separated scene files (default: %(default)s)")
+    p.add_argument("--production", action="store_true", help="256 px wide, 20 frames, a Mitsuba reference at 1024 spp, "
+                                                            "pt to 256 spp, one 512-px point (default: off)")
+    p.add_argument("--scenes", help="comma-separated scene files (default: " + ",".join(DEFAULT_SCENES)
+                   + "; --production the first four)")
     p.add_argument("--out", help="output folder (default: out/study)")
     p.add_argument("--cache-dir", help="reference sequences (default: out/study-cache)")
     p.add_argument("--trc", default=os.path.join(ROOT, "build/release/trc"), help="trc executable (default: build/release/trc)")
@@ -875,7 +998,11 @@ def build_parser():
 
 def setup(args):
     """Checks every input before anything is written; InputError names the file or option."""
-    args.grid = dict(QUICK if args.quick else FULL)
+    if args.quick and args.production:
+        raise InputError("--quick and --production: choose one")
+    if args.production and args.no_mitsuba:
+        raise InputError("--production and --no-mitsuba: the production preset's reference is Mitsuba's")
+    args.grid = dict(QUICK if args.quick else PRODUCTION if args.production else FULL)
     if args.ref_spp is not None:
         if args.ref_spp < 1:
             raise InputError(f"--ref-spp: must be >= 1, got {args.ref_spp}")
@@ -890,7 +1017,8 @@ def setup(args):
     for opt, path in (("--out", args.out), ("--cache-dir", args.cache_dir)):
         if os.path.exists(path) and not os.path.isdir(path):
             raise InputError(f"{opt}: {path} exists and is not a folder")
-    names = [s for s in args.scenes.split(",") if s]
+    scene_list = args.scenes or ",".join(args.grid.get("scenes", DEFAULT_SCENES))
+    names = [s for s in scene_list.split(",") if s]
     if not names:
         raise InputError("--scenes: no scene given")
     resolved = []
@@ -900,6 +1028,9 @@ def setup(args):
         resolved.append(s)
     defaults = trc_defaults(args.trc)
     scenes = [Scene(s, args, args.grid, args.trc) for s in resolved]
+    large = args.grid.get("large")
+    if large and any(os.path.abspath(s) == os.path.join(ROOT, large["scene"]) for s in resolved):
+        scenes.append(Scene(os.path.join(ROOT, large["scene"]), args, args.grid, args.trc, large))
     if len({sc.name for sc in scenes}) != len(scenes):
         raise InputError("--scenes: two scenes share a file name; the study names its outputs by it")
     if any(sc.mitsuba for sc in scenes):
@@ -921,14 +1052,14 @@ def main(argv=None):
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
     args.defaults = defaults
-    planned = plan(scenes, args.grid, defaults)
-    total = sum(len(r) for r, _ in planned) + sum(1 + sc.mitsuba for sc in scenes)
+    planned = plan(scenes, defaults)
+    total = sum(len(r) for r, _ in planned) + sum(len(references(sc)) for sc in scenes)
     if args.dry_run:
         import signal
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `--dry-run | head` ends quietly
         for sc, (runs, notes) in zip(scenes, planned):
-            print(f"{sc.name}: frames {sc.frames_text}, {sc.res_text}, reference pt {args.grid['ref_spp']} spp"
-                  + (", Mitsuba reference" if sc.mitsuba else ""))
+            print(f"{sc.name}: frames {sc.frames_text}, {sc.res_text}, measured on {sc.eval_text}, references "
+                  + " and ".join(references(sc)) + f" pt {sc.grid['ref_spp']} spp")
             for r in runs:
                 print(f"  {r.group:24s} {r.describe()}")
             for n in notes:
@@ -942,14 +1073,26 @@ def main(argv=None):
         return 1
 
 
+def references(sc):
+    """The references a scene's runs are measured against, the first being the one every relmse column uses."""
+    if sc.grid.get("reference") == "mitsuba":
+        return ["mitsuba"]
+    return ["trc"] + (["mitsuba"] if sc.mitsuba else [])
+
+
 def study(args, scenes, defaults, planned, total):
     t0 = time.perf_counter()
     started = datetime.datetime.now()
     load0 = os.getloadavg()
     rows, done, statuses, summaries = [], 0, {}, []
     cost_total = sum(r.cost() for runs, _ in planned for r in runs)
+
+    def ref_cost(sc, renderer):
+        k = len(sc.eval_frames) * sc.resolution[0] * sc.resolution[1] / (96 * 96 * 30) * sc.grid["ref_spp"]
+        return k * {"trc": 0.2, "mitsuba": 0.33}[renderer] * (renderer in references(sc))
+
     for sc in scenes:
-        cost_total += len(sc.frame_list) * sc.resolution[0] * sc.resolution[1] / (96 * 96 * 30) * args.grid["ref_spp"] * (0.2 + 0.33 * sc.mitsuba)
+        cost_total += ref_cost(sc, "trc") + ref_cost(sc, "mitsuba")
     cost_done = 0.0
 
     def progress(text, cost):
@@ -961,23 +1104,26 @@ def study(args, scenes, defaults, planned, total):
         log(args, f"[{done}/{total}] {text} (elapsed {fmt_duration(elapsed)}, ETA {fmt_duration(eta)})")
 
     for sc, (runs, notes) in zip(scenes, planned):
-        k = len(sc.frame_list) * sc.resolution[0] * sc.resolution[1] / (96 * 96 * 30) * args.grid["ref_spp"]
-        seed = REF_SEED
-        log(args, f"{sc.name}: trc reference, pt {args.grid['ref_spp']} spp, frames {sc.frames_text}, {sc.res_text} ...")
-        ref_dir, ref_cached = trc_reference(args, sc, args.grid["ref_spp"], seed)
-        if ref_cached:
-            cost_total -= 0.2 * k
-        progress(f"{sc.name}: trc reference {'(cached)' if ref_cached else 'rendered'}: {ref_dir}", 0 if ref_cached else 0.2 * k)
-        mi_ref, mi_cached, ref_vs_mi = None, False, None
-        if sc.mitsuba:
-            log(args, f"{sc.name}: Mitsuba reference, {args.grid['ref_spp']} spp ...")
-            mi_ref, mi_cached = mitsuba_reference(args, sc, args.grid["ref_spp"], seed)
-            if mi_cached:
-                cost_total -= 0.33 * k
-            ref_vs_mi = trc_diff(args, ref_dir, mi_ref)["mean_relmse"]
-            progress(f"{sc.name}: Mitsuba reference {'(cached)' if mi_cached else 'rendered'}: {mi_ref}", 0 if mi_cached else 0.33 * k)
+        seed, spp = REF_SEED, sc.grid["ref_spp"]
+        ref_dir = ref_cached = mi_ref = None
+        mi_cached, ref_vs_mi = False, None
+        if "trc" in references(sc):
+            log(args, f"{sc.name}: trc reference, pt {spp} spp, frames {sc.eval_text}, {sc.res_text} ...")
+            ref_dir, ref_cached = trc_reference(args, sc, spp, seed)
+            cost_total -= ref_cost(sc, "trc") * ref_cached
+            progress(f"{sc.name}: trc reference {'(cached)' if ref_cached else 'rendered'}: {ref_dir}", ref_cost(sc, "trc") * (not ref_cached))
+        if "mitsuba" in references(sc):
+            log(args, f"{sc.name}: Mitsuba reference, {spp} spp, frames {sc.eval_text} ...")
+            mi_ref, mi_cached = mitsuba_reference(args, sc, spp, seed)
+            cost_total -= ref_cost(sc, "mitsuba") * mi_cached
+            if ref_dir:
+                ref_vs_mi = eval_diff(args, sc, ref_dir, mi_ref)["mean_relmse"]
+            progress(f"{sc.name}: Mitsuba reference {'(cached)' if mi_cached else 'rendered'}: {mi_ref}",
+                     ref_cost(sc, "mitsuba") * (not mi_cached))
+        if not ref_dir:  # --production: Mitsuba's is the reference
+            ref_dir, ref_cached, mi_ref = mi_ref, mi_cached, None
         refs = []
-        for f in sc.frame_list:
+        for f in sc.eval_frames:
             image = ms.read_exr(frame_path(ref_dir, f))
             refs.append((image, srgb(image)))
         scene_rows, stats_by_id = [], {}
@@ -990,7 +1136,7 @@ def study(args, scenes, defaults, planned, total):
             progress(f"{sc.name}: {run.describe()}: {row['seconds']:.2f} s, relMSE {row['relmse']:.3g}, "
                      f"flicker {row['flicker']:.3g}", run.cost())
         plots(args, sc, scene_rows, stats_by_id)
-        lines, status = scene_summary(sc, scene_rows, notes, args.grid, defaults,
+        lines, status = scene_summary(sc, scene_rows, notes, sc.grid, defaults,
                                       (ref_dir, ref_cached, mi_ref, mi_cached, ref_vs_mi))
         statuses[sc.name] = status
         summaries.append(lines)
@@ -1008,7 +1154,8 @@ def write_summary(args, scenes, summaries, statuses, defaults, started, t0, load
          + (f"took {fmt_duration(elapsed)}" if final else f"in progress ({len(summaries)} of {len(scenes)} scenes)")
          + f"; {os.cpu_count()} cores, load average {load0[0]:.2f} at the start, {os.getloadavg()[0]:.2f} at the end; "
          f"trc `{args.trc}`.", "",
-         "relMSE: `trc diff`'s per-frame mean against the trc pt reference; flicker: `trc diff`'s temporal error; "
+         "relMSE: `trc diff`'s per-frame mean against the reference each scene names (trc pt; Mitsuba 3 with --production), "
+         "over the frames it names; flicker: `trc diff`'s temporal error; "
          "seconds: the whole sequence (trc: stats.json total_seconds + seconds_shading_plan; Mitsuba: conversion + "
          "load + render of every frame after one untimed warm-up render); FLIP: LDR-FLIP (flip_evaluator 1.7, 67 pixels "
          "per degree) on the frames clamped to [0, 1] and sRGB-encoded (trc's PNG previews), per-frame mean; relMSE LDR: trc diff's relMSE of the frames clamped to [0, 1] (less "

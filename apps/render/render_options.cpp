@@ -42,6 +42,25 @@ template <class Field> OptionValue number(Field field) {
     return value(field, [](const OptionText &t) { return parseFloat(t.text, t.where); });
 }
 
+/// A sample count (1..1024), or auto: 0 until finish() resolves it (printed "auto").
+template <class Field> OptionValue countOrAuto(Field field) {
+    return {[=](const OptionText &t, const Scene &, RenderJob &j) {
+                if (t.text == "auto") {
+                    field(j) = 0;
+                    return;
+                }
+                try {
+                    field(j) = parseInt(t.text, t.where, 1, 1024);
+                } catch (const InputError &) {
+                    throw InputError(t.where + ": expected an integer in [1, 1024] or auto (got '" + t.text + "')");
+                }
+            },
+            [=](const RenderJob &j) -> nlohmann::json {
+                if (field(j) == 0) return "auto";
+                return field(j);
+            }};
+}
+
 /// A lifespan cap in frames (1..100000), or inf: kNever, no cap (printed "inf").
 template <class Field> OptionValue lifespanCap(Field field) {
     return {[=](const OptionText &t, const Scene &, RenderJob &j) { field(j) = t.text == "inf" ? kNever : parseInt(t.text, t.where, 1, 100000); },
@@ -128,8 +147,8 @@ std::vector<RenderOption> makeRenderOptions() {
         {"mis", onOffNames().list("|"), "pt: combine light and BSDF sampling by the power heuristic, or light sampling only", kScene, "mis", kResult,
          choice(onOffNames(), [](auto &j) -> auto & { return j.render.pt.mis; })},
         {"rr-depth", "N", "pt: Russian roulette from bounce N on", kScene, "rr_depth", kResult, integer(1, 1000, [](auto &j) -> auto & { return j.render.pt.rrDepth; })},
-        {"light-samples", "N", "area-light samples (shadow rays) per shading point", kScene, "light_samples", kResult,
-         integer(1, 1024, [](auto &j) -> auto & { return j.render.pt.lightSamples; })},
+        {"light-samples", "N|auto", "area-light samples (shadow rays) per shading point", kScene, "light_samples", kResult,
+         countOrAuto([](auto &j) -> auto & { return j.render.pt.lightSamples; }), "auto: 1 in pt, round(4/a) within 1..16 in the cache modes"},
         {"accuracy", "A", "cache modes: record accuracy a (smaller = more records); kappa = 1/a", kScene, "accuracy", kResult,
          positive([](auto &j) -> auto & { return j.cache.cache.accuracy; })},
         {"hemisphere", "M", "cache modes: gather strata M x round(pi M) per record (radiance records: M >= the SH order)", kScene, "hemisphere", kResult,

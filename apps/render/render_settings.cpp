@@ -62,6 +62,7 @@ RenderJob sceneJob(const Scene &scene) {
     job.render.height = scene.height;
     job.lastFrame = scene.frames - 1;
     job.outDir = "out/" + scene.name;
+    job.render.pt.lightSamples = 0; // --light-samples auto until finish()
     return job;
 }
 
@@ -70,6 +71,7 @@ void finish(RenderJob &job) {
     CacheModeSettings &d = job.cache;
     if (d.gather.maxSpacing < d.gather.minSpacing) throw InputError("trc render: --max-spacing must be >= --min-spacing");
     d.radianceCache = d.cache;
+    if (job.render.pt.lightSamples == 0) job.render.pt.lightSamples = job.mode == RenderMode::Pt ? 1 : cacheLightSamples(d.cache.accuracy);
     // Gather rays see B - 1 further bounces, so diffuse mode with B bounces matches pt with B.
     d.gather.pathTracing = job.render.pt;
     d.gather.pathTracing.bounces = std::max(0, job.render.pt.bounces - 1);

@@ -1,10 +1,17 @@
 #include "radiance/modes/cache_frame.h"
 
 #include "core/util/binary_io.h"
+
+#include <algorithm>
+#include <cmath>
 #include "radiance/modes/placement.h"
 #include "radiance/modes/shading.h"
 
 namespace trc {
+
+// trc's choice, measured (docs/algorithms.md §6.5): the finer the records (smaller a), the more of what noise
+// remains is direct light and the records' own light samples.
+int cacheLightSamples(float accuracy) { return std::clamp(int(std::lround(4.0f / accuracy)), 1, 16); }
 
 const EnumNames<LookupRate> &lookupRateNames() {
     static const EnumNames<LookupRate> names("lookups", {{LookupRate::PerPixel, "per-pixel"}, {LookupRate::PerSample, "per-sample"}});

@@ -35,6 +35,10 @@ struct CacheModeSettings {
     LookupRate lookups = LookupRate::PerPixel; ///< default per-pixel
 };
 
+/// The area-light samples per shading point `--light-samples auto` gives the cache modes, at camera hits and on
+/// the gathers' paths alike: round(4 / a) within [1, 16] for record accuracy a (docs/algorithms.md §6.5).
+int cacheLightSamples(float accuracy);
+
 /// What the cache modes count while shading.
 struct LookupCounters {
     CacheLookups irradiance, radiance;

@@ -53,6 +53,32 @@ TEST_CASE("trc render as it comes simulates what the scene calls for: radiance c
     }
 }
 
+TEST_CASE("--light-samples auto: one in pt, round(4/a) within 1..16 in the cache modes, a number wins", "[cli]") {
+    // docs/algorithms.md §6.5: 4 at a = 1, 8 at a = 0.5, 2 at a = 2, 16 at a = 0.1 (40 clamped), 1 at a = 8 (0.5 rounded up).
+    test::TempDir dir;
+    const std::string scene = test::sourcePath("scenes/cornell-box.json");
+    auto settled = [&](const std::string &options) {
+        const std::string out = dir.file("o");
+        std::filesystem::remove_all(out);
+        const Run r = runTrc(dir, "render " + scene + " --frames 0 --spp 1 --resolution 16x16 --quiet --out " + out + " " + options);
+        INFO(options << ": " << r.err);
+        REQUIRE(r.status == 0);
+        return nlohmann::json::parse(slurp(out + "/stats.json"));
+    };
+    CHECK(settled("--mode pt")["settings"]["light_samples"] == 1);
+    CHECK(settled("")["settings"]["light_samples"] == 4);
+    CHECK(settled("--mode diffuse --accuracy 0.5")["settings"]["light_samples"] == 8);
+    CHECK(settled("--mode radiance --accuracy 2")["settings"]["light_samples"] == 2);
+    CHECK(settled("--accuracy 0.1")["settings"]["light_samples"] == 16);
+    CHECK(settled("--accuracy 8")["settings"]["light_samples"] == 1);
+    CHECK(settled("--light-samples 3 --accuracy 0.5")["settings"]["light_samples"] == 3);
+    CHECK(settled("--mode pt --light-samples auto")["settings"]["light_samples"] == 1);
+    // The samples are taken: 4x the shadow rays of one sample, within what MIS's BSDF rays and misses change.
+    const double four = settled("--mode diffuse --temporal off")["frames"][0]["rays"]["shadow"].get<double>();
+    const double one = settled("--mode diffuse --temporal off --light-samples 1")["frames"][0]["rays"]["shadow"].get<double>();
+    CHECK(four / one == Approx(4.0).epsilon(0.05));
+}
+
 TEST_CASE("the scene's render block sets defaults and the command line wins", "[cli]") {
     test::TempDir dir;
     test::writeFile(dir.file("s.json"), R"({"camera": {"resolution": [8, 6], "keys": [{"eye": [0, 0, 3], "target": [0, 0, 0]}]},

@@ -53,7 +53,7 @@ TEST_CASE("trc render as it comes simulates what the scene calls for: radiance c
     }
 }
 
-TEST_CASE("--light-samples auto: one in pt, round(4/a) within 1..16 in the cache modes, a number wins", "[cli]") {
+TEST_CASE("light samples: auto gives one in pt and round(4/a) within 1..16 in the cache modes, a number wins", "[cli]") {
     // docs/algorithms.md §6.5: 4 at a = 1, 8 at a = 0.5, 2 at a = 2, 16 at a = 0.1 (40 clamped), 1 at a = 8 (0.5 rounded up).
     test::TempDir dir;
     const std::string scene = test::sourcePath("scenes/cornell-box.json");

@@ -23,7 +23,7 @@ seed; delete --cache-dir after changing trc's pt), then a grid of runs over the 
           temporal-tau l2,band [band] (the SH sweeps' condition applies: radiance records only);
           sh-order 4,8,12 with --sh-order-policy lowest [8]; sh-order 4,8,12,20 with --sh-order-policy fixed [8]
           (the sweep of trc's default policy has the default run as its centre);
-          hemisphere 8,16 [8]. The SH sweeps only where the scene has glossy materials. A value
+          hemisphere 8,16 [8]; light-samples 1,2,8 [1] (auto, 4 at the default accuracy, at the centre). The SH sweeps only where the scene has glossy materials. A value
           equal to the default is not re-run: the default run is the sweep's centre.
   mitsuba Mitsuba 3 pt (tools/mitsuba_scene.py, llvm_ad_rgb; Phong through the trcphong plugin,
           tools/mitsuba_phong.py) at spp 1,2,4,...,64 [1,4,16] on every scene the converter takes
@@ -48,7 +48,7 @@ Options and defaults:
                     against a Mitsuba 3 reference at 1024 spp (no trc reference; relmse is against Mitsuba),
                     pt and Mitsuba at spp 4,16,64,256 rendering only those four frames (their seconds: the
                     per-frame mean times 20), radiance off at spp 4, radiance interpolated at spp 1,2,4,16,
-                    the sweeps accuracy 0.5,2 and sh-order 8,12 (policy lowest) and 4,12 (policy fixed) at spp 4,
+                    the sweeps accuracy 0.5,2, light-samples 1,2,8 and sh-order 8,12 (policy lowest) and 4,12 (policy fixed) at spp 4,
                     on glossy-spheres, moving-light, flythrough, diffuse-room; plus glossy-spheres at 512 px
                     wide (frames 0:19, measured on 18:19; pt and Mitsuba 16,64,256, radiance interpolated 1,4,16).
                     About an hour on 2 cores (default: off)
@@ -122,7 +122,7 @@ FULL = {
     "pt_spp": [1, 2, 4, 8, 16, 32, 64, 128],
     "cache_spp": [2, 4, 8], "extra_spp": {"off": [16], "interpolated": [16, 32]}, "sweep_spp": 8,
     "sweeps": {"accuracy": [0.5, 2], "temporal_accuracy": [0.05, 0.2, 0.4], "max_lifespan": [5, 10, 20, 40], "temporal_tau": ["l2", "band"],
-               "sh_order": [4, 8, 12], "sh_order_fixed": [4, 8, 12, 20], "hemisphere": [8, 16]},
+               "sh_order": [4, 8, 12], "sh_order_fixed": [4, 8, 12, 20], "hemisphere": [8, 16], "light_samples": [1, 2, 8]},
     "mitsuba_spp": [1, 2, 4, 8, 16, 32, 64],
     "scene_frames": {"glossy-spheres": (0, 59), "ghosting": (0, 39)},
 }
@@ -135,7 +135,7 @@ PRODUCTION = {
     "modes": ["radiance"], "temporals": ["off", "interpolated"], "auto_runs": False,
     "pt_spp": [4, 16, 64, 256],
     "cache_spp": [4], "extra_spp": {"interpolated": [1, 2, 16]}, "sweep_spp": 4,
-    "sweeps": {"accuracy": [0.5, 2], "sh_order": [8, 12], "sh_order_fixed": [4, 12]},
+    "sweeps": {"accuracy": [0.5, 2], "light_samples": [1, 2, 8], "sh_order": [8, 12], "sh_order_fixed": [4, 12]},
     "mitsuba_spp": [4, 16, 64, 256],
     "scene_frames": {},
     "scenes": ["scenes/glossy-spheres.json", "scenes/moving-light.json", "scenes/flythrough.json",
@@ -149,7 +149,7 @@ QUICK = {
     "pt_spp": [1, 2, 4, 8, 16],
     "cache_spp": [2, 4], "extra_spp": {"interpolated": [8]}, "sweep_spp": 4,
     "sweeps": {"accuracy": [2], "temporal_accuracy": [0.4], "max_lifespan": [5], "temporal_tau": ["band"],
-               "sh_order": [8], "sh_order_fixed": [8], "hemisphere": [8]},
+               "sh_order": [8], "sh_order_fixed": [8], "hemisphere": [8], "light_samples": [1]},
     "mitsuba_spp": [1, 4, 16],
     "scene_frames": {"ghosting": (18, 23)},
 }
@@ -162,9 +162,10 @@ SETTINGS = {
     "sh_order": ("--sh-order", "sh_order", "SH order (policy lowest)"),
     "sh_order_fixed": ("--sh-order", "sh_order", "SH order (policy fixed)"),
     "hemisphere": ("--hemisphere", "hemisphere", "hemisphere M"),
+    "light_samples": ("--light-samples", "light_samples", "light samples per shading point"),
 }
 COLUMNS = ["scene", "mode", "temporal", "accuracy", "temporal_accuracy", "max_lifespan", "temporal_tau", "sh_order", "hemisphere",
-           "spp", "frames", "seconds", "relmse", "flip", "flicker", "records", "peak_rss_mb",
+           "light_samples", "spp", "frames", "seconds", "relmse", "flip", "flicker", "records", "peak_rss_mb",
            "group", "temporal_resolved", "sh_order_policy", "resolution", "relmse_vs_mitsuba", "relmse_ldr", "max_jump",
            "records_alive_mean", "trc_total_seconds", "seconds_shading_plan", "process_seconds", "run"]
 LUM = np.array([0.212671, 0.715160, 0.072169], dtype=np.float64)  # trc's luminance (core/util/math.h)
@@ -619,7 +620,7 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
         row["records"] = sum(f.get("records_created", 0) for f in stats["frames"])
         if run.mode != "pt":
             row.update(accuracy=s.get("accuracy"), temporal_accuracy=round(s["temporal_accuracy"], 6),
-                       max_lifespan=s.get("max_lifespan"), hemisphere=s.get("hemisphere"))
+                       max_lifespan=s.get("max_lifespan"), hemisphere=s.get("hemisphere"), light_samples=s.get("light_samples"))
             if run.mode == "radiance":
                 row.update(sh_order=s.get("sh_order"), sh_order_policy=s.get("sh_order_policy"), temporal_tau=s.get("temporal_tau"))
             t = stats.get("temporal", {})
@@ -896,7 +897,8 @@ def defaults_section(scenes, statuses, defaults):
          "run (the sweeps' spp) lies: against that front / against the setting's own sweep only.", "",
          "| setting | trc default | " + " | ".join(sc.name for sc in scenes) + " |",
          "|---|---|" + "---|" * len(scenes)]
-    for setting in ["accuracy", "temporal_accuracy", "max_lifespan", "temporal_tau", "sh_order", "sh_order_fixed", "hemisphere", "spp"]:
+    for setting in ["accuracy", "temporal_accuracy", "max_lifespan", "temporal_tau", "sh_order", "sh_order_fixed", "hemisphere", "light_samples",
+                    "spp"]:
         if setting == "spp":
             label = "`--spp`"
             default = f"{defaults.get('--spp', '?')} (render.spp: " + ", ".join(

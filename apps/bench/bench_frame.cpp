@@ -38,9 +38,10 @@ const CommandSpec &benchFrameSpec() {
         "Embree, summed over threads. Rays: Embree calls (intersect + occluded) as the timer counts them;\n"
         "Mrays/s = rays / wall s; in-Embree Mrays/s = rays / (Embree s / threads); raw = Embree alone on as\n"
         "many random incoherent intersect and shadow rays in the same scene on the same threads, in the same runs.\n"
-        "Then each frame's time against a direct-light-only pt frame (--bounces 0) at the same size and spp, over\n"
-        "all frames and over those after frame 0 (which places every record). Then where the thread-seconds go,\n"
-        "disjoint parts summing to thread s: Embree (and, not summed, its\n"
+        "Then each frame's time against a direct-light-only pt frame (--bounces 0) at the same size, spp and\n"
+        "light samples (the cache modes' --light-samples auto: the same camera and shadow rays), over all frames\n"
+        "and over those after frame 0 (which places every record). Then where the thread-seconds go, disjoint\n"
+        "parts summing to thread s: Embree (and, not summed, its\n"
         "split by phase); SH rotation, radiance lookups (without their rotations) and irradiance lookups,\n"
         "and SH projection and gradients of the records placed (thread-seconds summed over threads; temporal\n"
         "replacements' SH work is not timed and falls in the rest of the frame); then each phase's wall-clock\n"
@@ -151,9 +152,9 @@ double medianDirectLightSeconds(Accel &accel, const RenderJob &job, int runs) {
     return seconds[seconds.size() / 2];
 }
 
-/// Each configuration's frame time against a direct-light-only pt frame at the same size and spp.
+/// Each configuration's frame time against a direct-light-only pt frame at the same size, spp and light samples.
 void printCostTable(const std::vector<std::pair<std::string, std::string>> &labels, const std::vector<Measurement> &ms, double direct) {
-    std::printf("\ncost against a direct-light-only pt frame (pt --bounces 0, same size and spp): %.4f s per frame\n", direct);
+    std::printf("\ncost against a direct-light-only pt frame (pt --bounces 0, same size, spp and light samples): %.4f s per frame\n", direct);
     std::printf("%-9s %-18s %10s %15s %10s %21s\n", "mode", "temporal", "s/frame", "after frame 0", "x direct", "after frame 0 x direct");
     for (size_t c = 0; c < ms.size(); ++c) {
         const FrameProfile &p = ms[c].profile;

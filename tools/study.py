@@ -3,7 +3,7 @@
 
     tools/study [--quick | --production] [--scenes A.json,B.json] [--out DIR] [--cache-dir DIR] [--trc PATH]
         [--frames A:B] [--resolution WxH] [--ref-spp N] [--variant V] [--no-mitsuba]
-        [--keep-frames] [--dry-run] [--quiet]
+        [--resume] [--keep-frames] [--dry-run] [--quiet]
 
 (tools/study is the wrapper that makes the venv and the release build when they are missing,
 then runs this file with .venv/bin/python.) For each scene it renders a reference sequence
@@ -48,7 +48,8 @@ Options and defaults:
                     against a Mitsuba 3 reference at 1024 spp (no trc reference; relmse is against Mitsuba),
                     pt and Mitsuba at spp 4,16,64,256 rendering only those four frames (their seconds: the
                     per-frame mean times 20), radiance off at spp 4, radiance interpolated at spp 1,2,4,16,
-                    the sweeps accuracy 0.5,2, light-samples 1,2,8 and sh-order 8,12 (policy lowest) and 4,12 (policy fixed) at spp 4,
+                    the sweeps accuracy 0.5,2, temporal-accuracy 0.2,0.4, hemisphere 8, light-samples 1,2,8 and
+                    sh-order 8,12 (policy lowest) and 4,12 (policy fixed) at spp 4,
                     on glossy-spheres, moving-light, flythrough, diffuse-room; plus glossy-spheres at 512 px
                     wide (frames 0:19, measured on 18:19; pt and Mitsuba 16,64,256, radiance interpolated 1,4,16).
                     About an hour on 2 cores (default: off)
@@ -68,6 +69,9 @@ Options and defaults:
                     the reference's own noise adds to every relMSE, about relMSE(pt 128 spp) / 4 at 512
   --variant V       Mitsuba variant (default: llvm_ad_rgb)
   --no-mitsuba      no Mitsuba runs or reference (default: off)
+  --resume          keep the runs --out's results.csv already holds (the same run folder, frames and resolution;
+                    their stats.json read back) and make only the others, e.g. sweeps added to a preset; not after
+                    changing trc (default: off)
   --keep-frames     keep every run's EXR and PNG frames (default: off: only stats.json and
                     diff.json stay, the frames are deleted once measured)
   --dry-run         print the runs it would make and exit, writing nothing (default: off)
@@ -135,7 +139,8 @@ PRODUCTION = {
     "modes": ["radiance"], "temporals": ["off", "interpolated"], "auto_runs": False,
     "pt_spp": [4, 16, 64, 256],
     "cache_spp": [4], "extra_spp": {"interpolated": [1, 2, 16]}, "sweep_spp": 4,
-    "sweeps": {"accuracy": [0.5, 2], "light_samples": [1, 2, 8], "sh_order": [8, 12], "sh_order_fixed": [4, 12]},
+    "sweeps": {"accuracy": [0.5, 2], "temporal_accuracy": [0.2, 0.4], "hemisphere": [8], "light_samples": [1, 2, 8],
+               "sh_order": [8, 12], "sh_order_fixed": [4, 12]},
     "mitsuba_spp": [4, 16, 64, 256],
     "scene_frames": {},
     "scenes": ["scenes/glossy-spheres.json", "scenes/moving-light.json", "scenes/flythrough.json",
@@ -583,10 +588,14 @@ def image_metrics(test_dir, refs, frames):
     return float(np.mean(flips)), float(np.mean(rels))
 
 
+def run_dir(args, run):
+    return os.path.join(args.out, "runs", run.scene.name, run.id)
+
+
 def execute(args, run, ref_dir, refs, mi_ref_dir):
     """Runs one study run; returns (row, stats or None)."""
     sc = run.scene
-    out = os.path.join(args.out, "runs", sc.name, run.id)
+    out = run_dir(args, run)
     shutil.rmtree(out, ignore_errors=True)
     os.makedirs(out)
     row = {c: None for c in COLUMNS}
@@ -993,6 +1002,8 @@ def build_parser():
     p.add_argument("--variant", default=ms.DEFAULT_VARIANT, help="Mitsuba variant (default: %(default)s)")
     p.add_argument("--no-mitsuba", action="store_true", help="no Mitsuba runs or references (default: off)")
     p.add_argument("--keep-frames", action="store_true", help="keep the runs' EXR/PNG frames (default: off)")
+    p.add_argument("--resume", action="store_true", help="keep the runs --out's results.csv already has (same run folder), "
+                                                        "make only the others (default: off)")
     p.add_argument("--dry-run", action="store_true", help="print the runs and exit, writing nothing (default: off)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: off)")
     return p
@@ -1082,7 +1093,23 @@ def references(sc):
     return ["trc"] + (["mitsuba"] if sc.mitsuba else [])
 
 
+def earlier_runs(args):
+    """--resume: {run folder: (row, stats)} of the runs results.csv already holds (their stats.json read back)."""
+    path = os.path.join(args.out, "results.csv")
+    if not args.resume or not os.path.isfile(path):
+        return {}
+    text_columns = {"scene", "mode", "temporal", "temporal_tau", "frames", "group", "temporal_resolved", "sh_order_policy", "resolution", "run"}
+    out = {}
+    with open(path, newline="", encoding="utf-8") as f:
+        for r in csv.DictReader(f):
+            row = {c: (None if r.get(c, "") == "" else r[c] if c in text_columns else as_number(r[c])) for c in COLUMNS}
+            stats_path = os.path.join(args.out, row["run"], "stats.json")
+            out[row["run"]] = (row, json.load(open(stats_path)) if os.path.isfile(stats_path) else None)
+    return out
+
+
 def study(args, scenes, defaults, planned, total):
+    earlier = earlier_runs(args)
     t0 = time.perf_counter()
     started = datetime.datetime.now()
     load0 = os.getloadavg()
@@ -1130,7 +1157,10 @@ def study(args, scenes, defaults, planned, total):
             refs.append((image, srgb(image)))
         scene_rows, stats_by_id = [], {}
         for run in runs:
-            row, stats = execute(args, run, ref_dir, refs, mi_ref)
+            row, stats = earlier.get(os.path.relpath(run_dir(args, run), args.out), (None, None))
+            if (row is None or (stats is None and run.mode != "mitsuba") or row["frames"] != sc.frames_text
+                    or row["resolution"] != sc.res_text):
+                row, stats = execute(args, run, ref_dir, refs, mi_ref)
             rows.append(row)
             scene_rows.append(row)
             stats_by_id[row["run"]] = stats

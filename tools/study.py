@@ -51,7 +51,8 @@ Options and defaults:
                     the sweeps accuracy 0.5,2, temporal-accuracy 0.2,0.4, hemisphere 8, light-samples 1,2,8 and
                     sh-order 8,12 (policy lowest) and 4,12 (policy fixed) at spp 4,
                     on glossy-spheres, moving-light, flythrough, diffuse-room; plus glossy-spheres at 512 px
-                    wide (frames 0:19, measured on 18:19; pt and Mitsuba 16,64,256, radiance interpolated 1,4,16).
+                    wide (frames 0:19, measured on 18:19; pt and Mitsuba 16,64,256, radiance interpolated 1,4,16),
+                    left out when --resolution sets the size.
                     About an hour on 2 cores (default: off)
   --quick           48 px wide, frames 0:5 (ghosting: 18:23, where its sphere starts to move),
                     --ref-spp 64, the reduced grid above; 2-2.5 minutes on 2 shared cores
@@ -1042,7 +1043,7 @@ def setup(args):
     defaults = trc_defaults(args.trc)
     scenes = [Scene(s, args, args.grid, args.trc) for s in resolved]
     large = args.grid.get("large")
-    if large and any(os.path.abspath(s) == os.path.join(ROOT, large["scene"]) for s in resolved):
+    if large and not args.resolution and any(os.path.abspath(s) == os.path.join(ROOT, large["scene"]) for s in resolved):
         scenes.append(Scene(os.path.join(ROOT, large["scene"]), args, args.grid, args.trc, large))
     if len({sc.name for sc in scenes}) != len(scenes):
         raise InputError("--scenes: two scenes share a file name; the study names its outputs by it")

@@ -17,6 +17,7 @@ Exit status: 0 success, 2 bad input (one line; nothing written under OUT/), 1 a 
 """
 
 import json
+import logging
 import math
 import os
 import shutil
@@ -219,7 +220,11 @@ def connect(args):
         dashboard = ":0"
     except ImportError:
         dashboard = None
-    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=dashboard, host="127.0.0.1")
+    # --quiet: the workers' own log lines too (as a worker's heartbeat racing the scheduler's shutdown at the end, which
+    # distributed logs as an ERROR); what fails in a task reaches this process as an exception and is reported.
+    silence = logging.CRITICAL if args.quiet else logging.WARNING
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=dashboard, host="127.0.0.1",
+                           silence_logs=silence)
     return Client(cluster), cluster
 
 

@@ -33,6 +33,7 @@ add_executable(trc_tests
   radiance/modes/test_placement.cpp
   radiance/plan/test_effects.cpp
   radiance/temporal/test_change_detection.cpp
+  radiance/temporal/test_gather_update.cpp
   radiance/temporal/test_record_store.cpp
   radiance/temporal/test_serialization.cpp
   radiance/temporal/test_temporal.cpp)

@@ -44,10 +44,11 @@ const CommandSpec &benchFrameSpec() {
         "parts summing to thread s: Embree (and, not summed, its\n"
         "split by phase); SH rotation, radiance lookups (without their rotations) and irradiance lookups,\n"
         "and SH projection and gradients of the records placed (thread-seconds summed over threads; temporal\n"
-        "replacements' SH work is not timed and falls in the rest of the frame); then each phase's wall-clock\n"
-        "time x threads less the parts above inside it: the reprojection estimate, placement, other (gather\n"
+        "replacements' SH work is not timed apart and falls in their phase); then each phase's wall-clock\n"
+        "time x threads less the parts above inside it: the reprojection estimate, the ends of lives (followed\n"
+        "records' updates, replacements), placement, other (gather\n"
         "paths' shading, coverage tests, insertion), shading, other (direct light, BSDFs, hit records, SH dot\n"
-        "products); and the rest of the frame (temporal replacements, octrees, BVH commits). Threads idle in\n"
+        "products); and the rest of the frame (change detection, octrees, BVH commits). Threads idle in\n"
         "a phase count in that phase.",
         {{"scenes", "A.json,B.json", "scenes/glossy-spheres.json", "comma-separated scenes"},
          {"mode", "MODE[,MODE]", "both", "cache modes: " + cacheModeChoices().list(" | ") + ", or a comma-separated list"},

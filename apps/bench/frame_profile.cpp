@@ -49,6 +49,8 @@ void renderFrames(Accel &accel, const ShadingPlan &plan, const RenderJob &job, b
         p.frameSeconds.push_back(ts.secondsFrame);
         p.estimateSeconds += ts.secondsEstimate;
         p.estimateEmbreeSeconds += ts.embreeSecondsEstimate;
+        p.followSeconds += ts.secondsFollow;
+        p.followEmbreeSeconds += ts.embreeSecondsFollow;
     });
 }
 
@@ -72,8 +74,9 @@ double directLightFrameSeconds(Accel &accel, const RenderJob &job) {
 std::vector<TimePart> timeBreakdown(const FrameProfile &p) {
     const LookupCounters &l = p.lookups;
     const double threads = double(p.threads);
-    const double records = p.recordsSeconds * threads, estimate = p.estimateSeconds * threads, shading = p.shadingSeconds * threads;
-    const double embreeElsewhere = p.embree.seconds - p.recordsEmbreeSeconds - p.estimateEmbreeSeconds - p.shadingEmbreeSeconds;
+    const double records = p.recordsSeconds * threads, estimate = p.estimateSeconds * threads, shading = p.shadingSeconds * threads,
+                 follow = p.followSeconds * threads;
+    const double embreeElsewhere = p.embree.seconds - p.recordsEmbreeSeconds - p.estimateEmbreeSeconds - p.shadingEmbreeSeconds - p.followEmbreeSeconds;
     return perFrame({{"Embree queries", p.embree.seconds},
                      {"SH rotation", l.rotation.seconds},
                      {"SH projection", p.shProjectionSeconds},
@@ -81,17 +84,19 @@ std::vector<TimePart> timeBreakdown(const FrameProfile &p) {
                      {"radiance lookups", l.radiance.seconds - l.rotation.seconds},
                      {"irradiance lookups", l.irradiance.seconds},
                      {"reprojection estimate", estimate - p.estimateEmbreeSeconds},
+                     {"ends of lives (updates, replacements)", follow - p.followEmbreeSeconds},
                      {"placement, other", records - p.recordsEmbreeSeconds - p.shProjectionSeconds - p.shGradientSeconds},
                      {"shading, other", shading - p.shadingEmbreeSeconds - l.radiance.seconds - l.irradiance.seconds},
-                     {"rest of the frame", p.threadSeconds() - records - estimate - shading - embreeElsewhere}},
+                     {"rest of the frame", p.threadSeconds() - records - estimate - follow - shading - embreeElsewhere}},
                     p);
 }
 
 std::vector<TimePart> embreeByPhase(const FrameProfile &p) {
     return perFrame({{"in placement", p.recordsEmbreeSeconds},
                      {"in estimate", p.estimateEmbreeSeconds},
+                     {"in ends of lives", p.followEmbreeSeconds},
                      {"in shading", p.shadingEmbreeSeconds},
-                     {"in the rest", p.embree.seconds - p.recordsEmbreeSeconds - p.estimateEmbreeSeconds - p.shadingEmbreeSeconds}},
+                     {"in the rest", p.embree.seconds - p.recordsEmbreeSeconds - p.estimateEmbreeSeconds - p.followEmbreeSeconds - p.shadingEmbreeSeconds}},
                     p);
 }
 

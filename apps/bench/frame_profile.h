@@ -30,6 +30,8 @@ struct FrameProfile {
     double shadingSeconds = 0.0;        ///< wall-clock time of the shading passes
     double recordsEmbreeSeconds = 0.0;  ///< thread-seconds inside Embree during the placement passes
     double estimateEmbreeSeconds = 0.0; ///< during the estimates
+    double followSeconds = 0.0;         ///< wall-clock time of the ends of lives: followed records' updates, replacements
+    double followEmbreeSeconds = 0.0;   ///< during them
     double shadingEmbreeSeconds = 0.0;  ///< during the shading passes
 
     /// What the frames could use: wall-clock time x threads.
@@ -46,12 +48,13 @@ struct TimePart {
 
 /// The mean frame's thread-seconds by where they go: inside Embree; SH rotation; SH projection and SH
 /// gradients of placed records; radiance lookups (rotations excluded); irradiance lookups; the reprojection
-/// estimate, the rest of the placement passes and the rest of the shading passes (each its wall-clock time x
+/// estimate, the ends of lives (followed records' updates and replacements), the rest of the placement passes and
+/// the rest of the shading passes (each its wall-clock time x
 /// threads less the parts above inside it); the rest of the frame. Disjoint; they sum to threadSeconds() / frames.
 std::vector<TimePart> timeBreakdown(const FrameProfile &p);
 
-/// The mean frame's Embree thread-seconds by phase: placement, estimate, shading, the rest of the frame
-/// (temporal replacements and their visibility checks).
+/// The mean frame's Embree thread-seconds by phase: placement, estimate, ends of lives (updates and replacements),
+/// shading, the rest of the frame (change detection's shadow rays, BVH commits).
 std::vector<TimePart> embreeByPhase(const FrameProfile &p);
 
 /// The mean wall-clock time of a direct-light-only pt frame (--bounces 0) of job's frames at job's size and

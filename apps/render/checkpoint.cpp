@@ -17,7 +17,7 @@ namespace {
 constexpr char kMagic[] = "TRCCKPT\n", kJournalMagic[] = "TRCRECS\n", kRecordsMagic[] = "TRCPASS1";
 /// The format of both files. 2: the records journal has a format; the frame statistics in it are written field by field.
 /// 3: records keep their view and end value (change detection), and updates carry lifespans.
-constexpr uint32_t kFormat = 3;
+constexpr uint32_t kFormat = 4;
 constexpr uint64_t kJournalHeader = 20; ///< magic + format + generation
 
 /// A settings key as its CLI option: "rr_depth" -> "--rr-depth".

@@ -9,7 +9,7 @@
 // and a kill in the middle of an append loses nothing. A finished render
 // leaves a small checkpoint marked complete and no journal.
 //
-// checkpoint.trc (format 3, little-endian): "TRCCKPT\n", uint32 format,
+// checkpoint.trc (format 4, little-endian): "TRCCKPT\n", uint32 format,
 // string version, uint64 scene hash, string settings (JSON), uint64
 // generation, uint8 complete, int32 next frame, int32 next records frame,
 // float64 elapsed seconds, string stats (JSON), uint64 records length.
@@ -17,7 +17,7 @@
 // entries (radiance/temporal/journal.h; each type in them writes itself field
 // by field, core/util/binary_io.h). Strings are uint64 length + bytes. A file of
 // another format is refused: "PATH: checkpoint format N, this trc reads format
-// 3; render without --resume to start again".
+// 4; render without --resume to start again".
 //
 // The records file of `trc render --records-out FILE` (pass 1 of interpolated
 // temporal caching over a whole sequence, for shading ranges of its frames

@@ -73,6 +73,11 @@ static nlohmann::json temporalFrameJson(const TemporalFrameStats &ts) {
     j["records_alive"] = ts.alive;
     j["records_expired"] = ts.expired;
     j["records_change_ended"] = ts.changeEnded;
+    j["records_follow_ended"] = ts.followEnded;
+    j["records_updated"] = ts.updated;
+    j["strata_retraced"] = ts.strataRetraced;
+    j["strata_reshaded"] = ts.strataReshaded;
+    j["seconds_follow"] = ts.secondsFollow;
     j["lifespan_histogram"] = ts.lifespanHistogram;
     j["records_never_expiring"] = ts.neverExpire;
     j["seconds_estimate"] = ts.secondsEstimate;

@@ -170,7 +170,7 @@ std::vector<RenderOption> makeRenderOptions() {
          "radiance: records of --sh-order for every glossy material, or each one's lowest order within the tolerance (else its glossy term sampled)", kScene,
          "sh_order_policy", kResult, choice(shOrderPolicyNames(), [](auto &j) -> auto & { return j.cache.plan.policy; })},
         {"temporal", "MODE",
-         "cache modes: " + temporalModeNames().list(" | ") + " (auto: records never expire where only the camera moves or for one frame, else interpolated)", kScene,
+         "cache modes: " + temporalModeNames().list(" | ") + " (auto: off for one frame, records that never expire where only the camera moves, else interpolated)", kScene,
          "temporal", kResult, choice(temporalModeNames(), [](auto &j) -> auto & { return j.temporal.mode; })},
         {"temporal-accuracy", "A", "temporal: a^t, the largest relative change of light a record may see in its life", kScene, "temporal_accuracy", kResult,
          positive([](auto &j) -> auto & { return j.temporal.accuracy; })},
@@ -181,7 +181,8 @@ std::vector<RenderOption> makeRenderOptions() {
          "rays, motions that start, stop or jump, lights that appear); the camera never does",
          kScene, "change_detection", kResult, choice(onOffNames(), [](auto &j) -> auto & { return j.temporal.detectChanges; })},
         {"temporal-tau", tauKindNames().list("|"),
-         "temporal: a radiance record's change as that of the irradiance it implies, or the relative L2 change of its coefficients", kScene, "temporal_tau", kResult,
+         "temporal: a radiance record's change as that of the irradiance it implies, the relative L2 change of its coefficients, or the largest "
+         "relative change of one SH band's coefficients (irradiance records always use their irradiance)", kScene, "temporal_tau", kResult,
          choice(tauKindNames(), [](auto &j) -> auto & { return j.temporal.tau; })},
         {"debug-records", "OUT.png",
          "cache modes: draw the records of the last frame over its image (per frame: irradiance red, radiance blue; temporal: green long to red short life)",

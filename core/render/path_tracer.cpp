@@ -11,7 +11,7 @@ Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracer
 }
 
 Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
-                        PCG32 &rng, RayCounters &rays) {
+                        PCG32 &rng, RayCounters &rays, FirstDirect *first) {
     const Scene &scene = accel.scene();
     Color3f L = Color3f::Zero(), throughput = Color3f::Ones();
     ShadingPoint sp = makeShadingPoint(scene, hit, -ray.d);
@@ -21,7 +21,12 @@ Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const Path
         return L;
     }
     for (int depth = 0;; ++depth) {
-        L += throughput * directLight(accel, emitters, sp, settings.mis, settings.lightSamples, rng, rays);
+        if (depth == 0 && first) {
+            first->value = directLight(accel, emitters, sp, settings.mis, settings.lightSamples, first->rng, rays);
+            L += first->value; // throughput is 1 at the first hit
+        } else {
+            L += throughput * directLight(accel, emitters, sp, settings.mis, settings.lightSamples, rng, rays);
+        }
 
         // Continue along a BSDF sample. At the last bounce it only looks for emitters (MIS's BSDF half).
         const float uLobe = rng.nextFloat();

@@ -18,11 +18,20 @@ struct PathTracerSettings {
     int lightSamples = 1;
 };
 
+/// The first hit's direct light (its light samples' term) drawn from a stream of its own, and its value: what a
+/// cache's gather keeps of each stratum so that a moving light's effect on the hit can be re-shaded later with the
+/// same light samples (docs/algorithms.md §1.9).
+struct FirstDirect {
+    PCG32 rng;
+    Color3f value = Color3f::Zero();
+};
+
 /// Radiance leaving a first hit toward -ray.d, by path tracing from it.
 /// countEmission: add the hit's own emission (camera rays) or not (gather rays
 /// of the caches, whose direct light is computed per pixel).
+/// first, when given, draws the first hit's light samples from first->rng and receives their term in first->value.
 Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
-                        PCG32 &rng, RayCounters &rays);
+                        PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr);
 
 /// Radiance along a camera ray. Emitters seen directly contribute their
 /// radiance; every later vertex gets direct light by next-event estimation

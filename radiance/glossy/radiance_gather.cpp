@@ -70,7 +70,7 @@ RadianceRecord computeRadianceRecord(const GatherContext &g, const ShBorderTable
                                      const RadianceGatherExtras &extras) {
     HemisphereStrata h(table.layout.M, table.layout.N, StrataKind::UniformSolidAngle);
     const Frame frame = extras.frame ? *extras.frame : Frame(at.n);
-    gatherStrata(g, at, frame, h, rng, rays, extras.trace ? &extras.trace->hits : nullptr);
+    gatherStrata(g, at, frame, h, rng, rays, extras.trace);
     if (extras.trace) extras.trace->strata = h;
     return radianceRecordFromStrata(h, table, frame, at, g.settings, sceneExtent(g.accel), extras.times);
 }

@@ -3,6 +3,7 @@
 #include "core/util/binary_io.h"
 #include "radiance/cache/hemisphere.h"
 
+#include <cmath>
 #include <limits>
 
 namespace trc {
@@ -26,35 +27,108 @@ RecordPlacement RecordPlacement::read(BinaryReader &in, size_t objects) {
     return at;
 }
 
+void GatherTrace::write(BinaryWriter &w) const {
+    w.put(int32_t(strata.M));
+    w.put(int32_t(strata.N));
+    w.put(strata.kind);
+    for (size_t i = 0; i < strata.dirs.size(); ++i) {
+        w.putFixed(strata.dirs[i]);
+        w.putFixed(strata.radiance[i]);
+        w.put(strata.distance[i]);
+        w.put(hits[i].t);
+        w.putFixed(hits[i].p);
+        w.putFixed(hits[i].ng);
+        w.putFixed(hits[i].ns);
+        w.put(hits[i].object);
+        w.put(hits[i].prim);
+        w.putFixed(direct[i]);
+        w.putFixed(directTraced[i]);
+    }
+    w.put(key);
+}
+
+/// The most theta rows a checkpoint's gather may have (the SH order's limit, 30, and --hemisphere's, far below).
+constexpr int kMaxStrataRows = 1024;
+
+GatherTrace GatherTrace::read(BinaryReader &in, size_t objects) {
+    GatherTrace g;
+    const int M = in.get<int32_t>(), N = in.get<int32_t>();
+    const StrataKind kind = in.get<StrataKind>();
+    if (M < 0 || N < 0 || M > kMaxStrataRows || N > 4 * kMaxStrataRows) in.fail("a gather trace of " + std::to_string(M) + " x " + std::to_string(N) + " strata");
+    g.strata = HemisphereStrata(M, N, kind);
+    g.hits.resize(g.strata.dirs.size());
+    g.direct.resize(g.strata.dirs.size());
+    g.directTraced.resize(g.strata.dirs.size());
+    for (size_t i = 0; i < g.strata.dirs.size(); ++i) {
+        in.getFixed(g.strata.dirs[i]);
+        in.getFixed(g.strata.radiance[i]);
+        in.get(g.strata.distance[i]);
+        Hit &h = g.hits[i];
+        in.get(h.t);
+        in.getFixed(h.p);
+        in.getFixed(h.ng);
+        in.getFixed(h.ns);
+        in.get(h.object);
+        in.get(h.prim);
+        if (std::isfinite(h.t) && h.object >= objects) in.fail("a gather hit on object " + std::to_string(h.object) + " of a scene with " + std::to_string(objects));
+        in.getFixed(g.direct[i]);
+        in.getFixed(g.directTraced[i]);
+    }
+    in.get(g.key);
+    return g;
+}
+
+PCG32 stratumRng(uint64_t key, size_t i, StratumStream stream) {
+    const uint64_t k = mix64(key ^ mix64((uint64_t(i) << 1) | uint64_t(stream)));
+    return PCG32(k, mix64(k));
+}
+
 // One jittered ray per stratum (docs/algorithms.md §3.1, 3.2): radiance leaving the hit toward p (emission excluded),
 // distance floored at the footprint, nothing below the geometric surface.
+StratumSample traceStratum(const GatherContext &g, const RecordPlacement &at, const Point3f &origin, const Vector3f &d, uint64_t key, size_t i, RayCounters &rays) {
+    StratumSample out;
+    if (d.dot(at.ng) <= 0.0f) return out; // below the geometric surface: no light
+    const Ray ray(origin, d);
+    ++rays.indirect;
+    Hit hit;
+    if (!g.accel.intersect(ray, hit)) return out;
+    // Distances below one pixel footprint are below what the cache can resolve (and a hit at
+    // t = 0 in a concave corner would make the gradients divide by zero): clamp them there.
+    out.distance = std::max(hit.t, at.footprint);
+    out.hit = hit;
+    PCG32 rng = stratumRng(key, i, StratumStream::Path);
+    FirstDirect first{stratumRng(key, i, StratumStream::Direct)};
+    out.radiance = radianceFromHit(g.accel, g.emitters, g.settings.pathTracing, ray, hit, false, rng, rays, &first);
+    out.direct = first.value;
+    return out;
+}
+
 void gatherStrata(const GatherContext &g, const RecordPlacement &at, const Frame &frame, HemisphereStrata &h, PCG32 &rng, RayCounters &rays,
-                  std::vector<Hit> *hitsOut) {
-    const Accel &accel = g.accel;
+                  GatherTrace *trace) {
     stratifiedDirections(h, rng);
-    if (hitsOut) hitsOut->assign(h.dirs.size(), Hit{std::numeric_limits<float>::infinity()});
-    const Point3f origin = offsetRayOrigin(at.p, at.ng, accel.sceneScale());
+    const uint64_t key = (uint64_t(rng.nextUInt()) << 32) | rng.nextUInt();
+    if (trace) {
+        trace->hits.assign(h.dirs.size(), Hit{std::numeric_limits<float>::infinity()});
+        trace->direct.assign(h.dirs.size(), Color3f::Zero());
+        trace->directTraced.assign(h.dirs.size(), Color3f::Zero());
+        trace->key = key;
+    }
+    const Point3f origin = offsetRayOrigin(at.p, at.ng, g.accel.sceneScale());
     for (size_t i = 0; i < h.dirs.size(); ++i) {
-        const Vector3f d = frame.toWorld(h.dirs[i]);
-        h.distance[i] = std::numeric_limits<float>::infinity();
-        h.radiance[i] = Color3f::Zero();
-        if (d.dot(at.ng) <= 0.0f) continue; // below the geometric surface: no light
-        const Ray ray(origin, d);
-        ++rays.indirect;
-        Hit hit;
-        if (!accel.intersect(ray, hit)) continue;
-        // Distances below one pixel footprint are below what the cache can resolve (and a hit at
-        // t = 0 in a concave corner would make the gradients divide by zero): clamp them there.
-        h.distance[i] = std::max(hit.t, at.footprint);
-        if (hitsOut) (*hitsOut)[i] = hit;
-        h.radiance[i] = radianceFromHit(accel, g.emitters, g.settings.pathTracing, ray, hit, false, rng, rays);
+        const StratumSample s = traceStratum(g, at, origin, frame.toWorld(h.dirs[i]), key, i, rays);
+        h.radiance[i] = s.radiance;
+        h.distance[i] = s.distance;
+        if (trace) {
+            trace->hits[i] = s.hit;
+            trace->direct[i] = trace->directTraced[i] = s.direct;
+        }
     }
 }
 
 IrradianceRecord computeIrradianceRecord(const GatherContext &g, const RecordPlacement &at, PCG32 &rng, RayCounters &rays, GatherTrace *trace) {
     HemisphereStrata h(g.settings.hemisphere, phiDivisions(g.settings.hemisphere));
     const Frame frame(at.n);
-    gatherStrata(g, at, frame, h, rng, rays, trace ? &trace->hits : nullptr);
+    gatherStrata(g, at, frame, h, rng, rays, trace);
     if (trace) trace->strata = h;
     return irradianceRecordFromStrata(h, frame, at, g.settings, sceneExtent(g.accel));
 }

@@ -36,18 +36,50 @@ struct GatherContext {
     const GatherSettings &settings;
 };
 
+struct GatherTrace;
+
 /// Traces one jittered ray per stratum of h (its kind and size set) in `frame` at `at`: each
 /// stratum's radiance is the light leaving the hit toward p by path tracing (emission excluded:
 /// direct light is per pixel), its distance the hit's (at least one footprint; infinity on a miss).
-/// hitsOut, when given, receives every stratum's hit (t = infinity where the ray missed or went below the surface).
+/// Each stratum's path draws from streams of its own (stratumRng), keyed by two numbers of rng.
+/// trace, when given, receives every stratum's hit (t = infinity where the ray missed or went below the surface), its
+/// direct light and the key; its strata are the caller's to set.
 void gatherStrata(const GatherContext &g, const RecordPlacement &at, const Frame &frame, HemisphereStrata &h, PCG32 &rng, RayCounters &rays,
-                  std::vector<Hit> *hitsOut = nullptr);
+                  GatherTrace *trace = nullptr);
 
 /// A record's gather, kept to follow the record over time: its strata and their hits.
 struct GatherTrace {
     HemisphereStrata strata{0, 0};
-    std::vector<Hit> hits; ///< per stratum; t = infinity where the ray missed or went below the surface
+    std::vector<Hit> hits;       ///< per stratum; t = infinity where the ray missed or went below the surface
+    std::vector<Color3f> direct; ///< per stratum: the hit's direct light (its light samples' term) within its radiance
+    /// Per stratum: the hit's direct light when the stratum was last traced (its indirect light is from then; a later
+    /// frame re-shades only the direct light, docs/algorithms.md §1.9).
+    std::vector<Color3f> directTraced;
+    uint64_t key = 0;            ///< the gather's key: stratum i's random streams are stratumRng(key, i, ...)
+
+    /// Checkpoints (core/util/binary_io.h): layout, directions, radiance, distances, hits, direct light, key; read
+    /// refuses a layout of another size than its vectors and hits on objects not below `objects`.
+    void write(BinaryWriter &w) const;
+    static GatherTrace read(BinaryReader &in, size_t objects);
 };
+
+/// The random streams of stratum i of a gather with key `key`: the path from its hit (StratumStream::Path) and that
+/// hit's light samples (StratumStream::Direct). A stratum traced again, or its hit re-shaded, at a later frame draws
+/// the same numbers as the gather did (docs/algorithms.md §1.9).
+enum class StratumStream : uint32_t { Path = 0, Direct = 1 };
+PCG32 stratumRng(uint64_t key, size_t i, StratumStream stream);
+
+/// What a gather gets from one stratum's ray: the radiance leaving its hit toward the record (emission excluded), its
+/// distance (at least one footprint; infinity on a miss or below the surface), the hit, and the hit's direct light.
+struct StratumSample {
+    Color3f radiance = Color3f::Zero();
+    float distance = std::numeric_limits<float>::infinity();
+    Hit hit{std::numeric_limits<float>::infinity()};
+    Color3f direct = Color3f::Zero();
+};
+
+/// Stratum i's ray from `origin` along the world direction d at `at`, drawing from the streams stratumRng(key, i, ...).
+StratumSample traceStratum(const GatherContext &g, const RecordPlacement &at, const Point3f &origin, const Vector3f &d, uint64_t key, size_t i, RayCounters &rays);
 
 /// The record at `at`. Each gather ray's radiance is the light leaving its hit
 /// toward p by path tracing (emission excluded: direct light is per pixel).

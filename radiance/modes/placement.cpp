@@ -94,7 +94,7 @@ private:
 
 /// Inserts the candidates of a pass in pixel order, skipping those the records inserted before them cover.
 void insertCandidates(const std::vector<uint64_t> &pixels, std::vector<Candidate> &candidates, const std::vector<std::optional<Placement>> &places,
-                      FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
+                      FrameCaches &caches, CacheFrameStats &stats, PlacedRecords *placed) {
     for (size_t i = 0; i < pixels.size(); ++i) {
         Candidate &c = candidates[i];
         if (!c.irradiance && !c.radiance) continue;
@@ -113,7 +113,7 @@ void insertCandidates(const std::vector<uint64_t> &pixels, std::vector<Candidate
             pr.at = places[i]->at;
             pr.pixel = pixels[i];
             pr.trace = std::move(c.trace);
-            placed->push_back(std::move(pr));
+            placed->records.push_back(std::move(pr));
         }
     }
 }
@@ -127,7 +127,7 @@ template <class R> void rejectNonFinite(std::optional<R> &r, uint64_t &rejected)
 
 /// One chunk of a placement pass: its pixels that lack coverage get a record computed in parallel, then inserted in order.
 void placeChunk(const FrameContext &c, const std::vector<uint64_t> &pixels, FrameCaches &caches, CacheFrameStats &stats,
-                std::vector<PlacedRecord> *placed) {
+                PlacedRecords *placed) {
     std::vector<Candidate> candidates(pixels.size());
     std::vector<std::optional<Placement>> places(pixels.size());
     const GatherContext gather = c.gather();
@@ -139,7 +139,7 @@ void placeChunk(const FrameContext &c, const std::vector<uint64_t> &pixels, Fram
         places[i] = placementAt(c, px, py, rays);
         if (places[i] && !covered(caches, *places[i])) {
             PCG32 rng = recordRng(c.rs, c.frame, pixels[i]);
-            GatherTrace *trace = placed ? &candidates[i].trace : nullptr;
+            GatherTrace *trace = placed && placed->traces ? &candidates[i].trace : nullptr;
             if (places[i]->need == RecordNeed::Radiance)
                 candidates[i].radiance = computeRadianceRecord(gather, c.plan.borders, places[i]->at, rng, rays, {&times, trace});
             else
@@ -158,7 +158,7 @@ void placeChunk(const FrameContext &c, const std::vector<uint64_t> &pixels, Fram
 }
 
 /// One placement pass, a chunk of pixels at a time (docs/algorithms.md §6.3, the overture).
-void placementPass(const FrameContext &c, PassPixels pass, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
+void placementPass(const FrameContext &c, PassPixels pass, FrameCaches &caches, CacheFrameStats &stats, PlacedRecords *placed) {
     for (const std::vector<uint64_t> *chunk = &pass.next(); !chunk->empty(); chunk = &pass.next()) placeChunk(c, *chunk, caches, stats, placed);
 }
 
@@ -168,7 +168,7 @@ PCG32 recordRng(const RenderSettings &rs, int frame, uint64_t pixel) {
     return sampleRng(rs.seed ^ kRecordSalt, noiseFrame(rs, frame), pixel, 0);
 }
 
-void placeRecords(const FrameContext &c, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed) {
+void placeRecords(const FrameContext &c, FrameCaches &caches, CacheFrameStats &stats, PlacedRecords *placed) {
     const Timer t0;
     const RayTimes embree0 = RayTiming::totals();
     if (c.rs.pt.bounces >= 1) {

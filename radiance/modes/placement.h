@@ -17,7 +17,14 @@ struct PlacedRecord {
     uint32_t id = 0;               ///< its index there
     RecordPlacement at;
     uint64_t pixel = 0;            ///< the pixel it was placed at (its random stream)
-    GatherTrace trace;             ///< its gathered strata and their hits
+    GatherTrace trace;             ///< its gathered strata and their hits, where PlacedRecords::traces asks
+};
+
+/// The records a frame's placement inserted, for the temporal cache; with `traces`, each with its strata and hits
+/// (about 35 kB a record at the default hemisphere: only a sequence whose records are followed over time needs them).
+struct PlacedRecords {
+    bool traces = false;
+    std::vector<PlacedRecord> records;
 };
 
 /// The random stream of a record placed at `pixel`: the same in every frame with static noise, so a record
@@ -25,7 +32,7 @@ struct PlacedRecord {
 PCG32 recordRng(const RenderSettings &rs, int frame, uint64_t pixel);
 
 /// The placement passes of one frame: records where `caches` lack coverage.
-/// placed, when given, receives every inserted record with its strata and hits, in insertion order.
-void placeRecords(const FrameContext &c, FrameCaches &caches, CacheFrameStats &stats, std::vector<PlacedRecord> *placed = nullptr);
+/// placed, when given, receives every inserted record (with its strata and hits where it asks for them), in insertion order.
+void placeRecords(const FrameContext &c, FrameCaches &caches, CacheFrameStats &stats, PlacedRecords *placed = nullptr);
 
 } // namespace trc

@@ -28,8 +28,10 @@ float exitDistance(const Box3f &b, const Point3f &p, const Vector3f &d) {
     return std::isfinite(t) ? std::max(t, 0.0f) : 0.0f;
 }
 
-/// Whether box b meets the convex hull of boxes h and l, which is the union over s in [0, 1] of the boxes
-/// (1 - s) h + s l: per axis, both of b's overlap conditions are linear in s, and the s they allow must meet.
+} // namespace
+
+// Whether box b meets the convex hull of boxes h and l, which is the union over s in [0, 1] of the boxes
+// (1 - s) h + s l: per axis, both of b's overlap conditions are linear in s, and the s they allow must meet.
 bool meetsHull(const Box3f &b, const Box3f &h, const Box3f &l) {
     float lo = 0.0f, hi = 1.0f;
     // a + s (c - a) <= bound (below) or >= bound (above), for s in [lo, hi].
@@ -49,6 +51,8 @@ bool meetsHull(const Box3f &b, const Box3f &h, const Box3f &l) {
     }
     return lo <= hi;
 }
+
+namespace {
 
 /// An object's model-space bounds.
 Box3f modelBounds(const Object &o) {
@@ -191,6 +195,22 @@ ChangeSources::ChangeSources(const Scene &scene, int first, int last) : first_(f
     lightCount_ = lights.size();
     for (int t = first_; t < first_ + frames; ++t)
         for (const auto &[track, model] : lights) emitterBounds_.push_back(movedBox(model, track->eval(float(t))));
+}
+
+std::vector<ChangeSources::Moved> ChangeSources::movedBetween(int s, int t) const {
+    std::vector<Moved> out;
+    for (size_t k = 0; k < sources_.size(); ++k) {
+        bool moved = false;
+        for (int f = s; f < t && !moved; ++f) moved = moves(k, f);
+        if (!moved) continue;
+        out.push_back({sources_[k].object, sources_[k].emitter, bounds(k, s), bounds(k, t)});
+    }
+    return out;
+}
+
+std::vector<Box3f> ChangeSources::emittersAt(int t) const {
+    const auto from = emitterBounds_.begin() + std::ptrdiff_t(size_t(t - first_) * lightCount_);
+    return std::vector<Box3f>(from, from + std::ptrdiff_t(lightCount_));
 }
 
 bool ChangeSources::meetsShadows(size_t k, int t, const Box3f &hits, const Box3f &light) const {

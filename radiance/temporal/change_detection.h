@@ -45,6 +45,9 @@ inline constexpr float kSamplePull = 1e-3f;
 /// The view of a gather made at p in frame `frame` (its strata's local directions) in a scene of bounds `scene`.
 RecordView recordView(const GatherTrace &trace, const Frame &frame, const Point3f &p, const Box3f &scene);
 
+/// Whether box b meets the convex hull of boxes h and l (where shadow rays from points of h to points of l run).
+bool meetsHull(const Box3f &b, const Box3f &h, const Box3f &l);
+
 /// The box of b's eight corners carried by d.
 Box3f movedBox(const Box3f &b, const Similarity &d);
 
@@ -76,6 +79,17 @@ public:
     /// Whether emitter k, where it is at t or at t + 1, reaches one of the view's sample hits unoccluded (shadow rays
     /// to its bounds' centre and corners, through accel at frame t; the emitter's own surfaces do not occlude).
     bool lights(const Accel &accel, const RecordView &v, size_t k, int t, RayCounters &rays) const;
+
+    /// A source that moved between two frames, with its bounds at both.
+    struct Moved {
+        int object = -1; ///< the object, or -1 for a point light
+        bool emitter = false;
+        Box3f then, now; ///< its bounds at the first frame and at the last
+    };
+    /// The sources that move over some step from frame s to frame t (s <= t).
+    std::vector<Moved> movedBetween(int s, int t) const;
+    /// Every emitter's world bounds at frame t (emitting objects and point lights, animated or not).
+    std::vector<Box3f> emittersAt(int t) const;
 
     /// Whether a life born at t0 can have its light changed over step t -> t + 1 (t >= t0) in a way its tau did not
     /// measure: the sources that touch it differ from those at its birth (one entered or left its view, started or

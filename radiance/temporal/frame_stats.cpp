@@ -10,6 +10,12 @@ void TemporalFrameStats::write(BinaryWriter &w) const {
     w.put(alive);
     w.put(expired);
     w.put(changeEnded);
+    w.put(followEnded);
+    w.put(updated);
+    w.put(strataRetraced);
+    w.put(strataReshaded);
+    w.put(secondsFollow);
+    w.put(embreeSecondsFollow);
     w.putVector(lifespanHistogram);
     w.put(neverExpire);
     w.put(secondsEstimate);
@@ -26,6 +32,12 @@ TemporalFrameStats TemporalFrameStats::read(BinaryReader &in) {
     in.get(s.alive);
     in.get(s.expired);
     in.get(s.changeEnded);
+    in.get(s.followEnded);
+    in.get(s.updated);
+    in.get(s.strataRetraced);
+    in.get(s.strataReshaded);
+    in.get(s.secondsFollow);
+    in.get(s.embreeSecondsFollow);
     s.lifespanHistogram = in.getVector<uint64_t>();
     in.get(s.neverExpire);
     in.get(s.secondsEstimate);

@@ -19,6 +19,12 @@ struct TemporalFrameStats {
     uint64_t alive = 0;     ///< records used by the frame
     uint64_t expired = 0;   ///< records whose life ended at this frame (replaced or dropped)
     uint64_t changeEnded = 0; ///< lives change detection ended at the next frame (docs/algorithms.md §1.8)
+    /// Followed records (docs/algorithms.md §1.9): lives their update ended at this frame, replacements made by an
+    /// update (the rest were gathered anew), and the strata those updates and the end values traced again and re-shaded.
+    uint64_t followEnded = 0, updated = 0, strataRetraced = 0, strataReshaded = 0;
+    /// The ends of lives (pass 1): the updates of followed records and every replacement, and the thread-seconds inside
+    /// Embree during them (0 unless RayTiming is on).
+    double secondsFollow = 0.0, embreeSecondsFollow = 0.0;
     /// Lifespans of the alive records: lifespanHistogram[n - 1] for n = 1..min(maxLifespan, kLifespanBins), the last bin
     /// also counting longer finite ones; neverExpire counts the rest.
     std::vector<uint64_t> lifespanHistogram;

@@ -9,8 +9,8 @@ namespace {
 
 /// One store's part of a journal entry after pass 1 of frame t: the records made since the last entry (from
 /// index `since`), then what frame t changed in the older ones: the radii in force at t of those alive at t
-/// (neighbour clamping, from frame t on), the successors of those whose life ended at t, and the lifespans and end
-/// values change detection gave those alive at t.
+/// (neighbour clamping, from frame t on), the successors of those whose life ended at t, the lifespans and end
+/// values change detection gave those alive at t, and the frames of their next updates (followed records).
 template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, size_t since, int t) {
     w.put(uint64_t(store.records.size() - since));
     for (size_t i = since; i < store.records.size(); ++i) store.records[i].write(w);
@@ -28,6 +28,7 @@ template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, 
         w.put(radii.unclampedRadius);
         w.put(int32_t(p.successor));
         w.put(int32_t(p.n));
+        w.put(int32_t(p.checkAt));
         w.put(uint8_t(p.end.has_value()));
         if (p.end) p.end->write(w);
     }
@@ -37,7 +38,7 @@ template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, 
 template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t objects, int t) {
     const size_t since = store.records.size();
     for (size_t n = in.count(1); n > 0; --n) store.records.push_back(Persistent<R>::read(in, objects));
-    const size_t touched = in.count(16);
+    const size_t touched = in.count(20);
     for (size_t k = 0; k < touched; ++k) {
         const uint32_t i = in.get<uint32_t>();
         if (i >= since) in.fail("an update of record " + std::to_string(i) + " of " + std::to_string(since));
@@ -47,6 +48,7 @@ template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t
         p.successor = in.get<int32_t>();
         p.n = in.get<int32_t>();
         if (p.n < 1) in.fail("an update of record " + std::to_string(i) + " to lifespan " + std::to_string(p.n));
+        p.checkAt = in.get<int32_t>();
         if (in.get<uint8_t>()) p.end = R::read(in);
     }
     for (size_t i = 0; i < store.records.size(); ++i)

@@ -24,6 +24,9 @@ template <class R> void Persistent<R>::write(BinaryWriter &w) const {
         w.put(r.radius);
         w.put(r.unclampedRadius);
     }
+    w.put(uint8_t(followed));
+    w.put(int32_t(checkAt));
+    if (followed) trace.write(w);
 }
 
 template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t objects) {
@@ -48,6 +51,9 @@ template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t ob
         if (r.from <= (p.narrowed.empty() ? p.t0 : p.narrowed.back().from)) in.fail("radii narrowed at frame " + std::to_string(r.from) + " out of order");
         p.narrowed.push_back(r);
     }
+    p.followed = in.get<uint8_t>() != 0;
+    p.checkAt = in.get<int32_t>();
+    if (p.followed) p.trace = GatherTrace::read(in, objects);
     return p;
 }
 

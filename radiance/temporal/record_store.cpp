@@ -1,7 +1,10 @@
 #include "radiance/temporal/record_store.h"
 
+#include "core/render/ray_timing.h"
+#include "core/sh/sh_basis.h"
 #include "core/util/sampling.h"
 #include "core/util/timer.h"
+#include "radiance/temporal/gather_update.h"
 #include "radiance/temporal/reprojection.h"
 #include "radiance/temporal/temporal_record.h"
 
@@ -84,6 +87,84 @@ RecordPlacement carried(const RecordPlacement &at, const Similarity &d) {
     return out;
 }
 
+/// Whether a record made at c's frame follows its gather (docs/algorithms.md §1.9): it is static, and the sequence
+/// detects changes (so it knows what moves); a record on a moving object sees everything move and is gathered anew.
+template <class R> bool follows(const StepContext &c, const Persistent<R> &p) { return c.sources && !p.moves; }
+
+/// A followed record's gather brought to c's frame, and its value there for the follow test: the born value with the
+/// changed strata's share replaced (only what the test reads: E, or the order and Lambda).
+template <class R> struct Followed {
+    UpdatedGather gather;
+    R value;
+};
+
+// docs/algorithms.md §3.2: E = (pi / MN) sum L_jk, so a changed stratum moves E by (pi / MN) (L' - L).
+IrradianceRecord changedValue(const IrradianceRecord &born, const GatherTrace &trace, const UpdatedGather &u) {
+    IrradianceRecord v;
+    v.E = born.E;
+    const float w = float(M_PI) / float(trace.strata.M * trace.strata.N);
+    for (const StratumChange &c : u.changes) v.E += w * (c.now.radiance - trace.strata.radiance[c.index]);
+    return v;
+}
+
+// docs/algorithms.md §2.1: lambda_lm = sum_i L_i Y_lm(w_i) 2 pi / (MN), so a changed stratum moves it by that of L' - L.
+RadianceRecord changedValue(const RadianceRecord &born, const GatherTrace &trace, const UpdatedGather &u) {
+    RadianceRecord v;
+    v.order = born.order;
+    std::vector<double> lambda(born.lambda.begin(), born.lambda.end()), y(size_t(born.order * born.order));
+    const double w = 2.0 * M_PI / double(trace.strata.M * trace.strata.N);
+    for (const StratumChange &c : u.changes) {
+        const Eigen::Array3d dL = (c.now.radiance - trace.strata.radiance[c.index]).cast<double>() * w;
+        if ((dL == 0.0).all()) continue;
+        shEvalBasis<double>(born.order - 1, trace.strata.dirs[c.index].cast<double>(), y.data());
+        for (size_t k = 0; k < y.size(); ++k)
+            for (int ch = 0; ch < 3; ++ch) lambda[k * 3 + size_t(ch)] += y[k] * dL[ch];
+    }
+    v.lambda.assign(lambda.begin(), lambda.end());
+    return v;
+}
+
+template <class R> Followed<R> followTo(const StepContext &c, const Persistent<R> &p, RayCounters &rays) {
+    UpdatedGather u = updateGather(GatherContext{c.accel, c.emitters, c.job.cache.gather}, *c.sources, p.trace, p.at, recordFrame(p.born), p.t0, c.frame, rays);
+    R v = changedValue(p.born, p.trace, u);
+    return {std::move(u), std::move(v)};
+}
+
+/// The record a followed one's update makes at c's frame (its successor, or its end value).
+template <class R> R updatedRecord(const StepContext &c, const Persistent<R> &p, const UpdatedGather &u, GatherTrace *trace) {
+    GatherTrace g = u.applied(p.trace);
+    R r = fromStrata(p.born, g.strata, recordFrame(p.born), p.at, c);
+    if (trace) *trace = std::move(g);
+    return r;
+}
+
+/// The dark floor of the follow test (docs/algorithms.md §1.3, §1.9): 1e-3 x the mean magnitude of the born values
+/// of the records `due`, at least 1e-12.
+template <class R> double followFloor(const std::vector<Persistent<R>> &records, const std::vector<size_t> &due, TauKind tau) {
+    double total = 0.0;
+    size_t count = 0;
+    for (size_t i : due) {
+        const double m = magnitude(records[i].born, tau);
+        if (!std::isfinite(m)) continue;
+        total += m;
+        ++count;
+    }
+    return std::max(1e-3 * total / double(std::max<size_t>(1, count)), 1e-12);
+}
+
+/// docs/algorithms.md §1.9: a followed life holds at frame t while its update's change c from its birth value (the
+/// temporal weight of §1.2 on the change measured instead of predicted), and the staleness of the indirect light its
+/// kept hits reflect, stay within a^t, and will at t + 1 at the rate they grew since birth; the next update comes when
+/// that rate would take them half way to a^t.
+template <class R> bool keepsFollowing(Persistent<R> &p, const Followed<R> &u, const StepContext &c, double floor) {
+    const double a = c.job.temporal.accuracy, d = std::max(change(p.born, u.value, c.job.temporal.tau, floor), u.gather.staleness);
+    if (!(d <= a)) return false; // NaN too
+    const double rate = d / double(c.frame - p.t0);
+    if (d + rate > a) return false;
+    p.checkAt = c.frame + (rate > 0.0 ? std::max(1, int(std::min(0.5 * (a - d) / rate, 1e6))) : 1);
+    return true;
+}
+
 /// Seed salt of end values (docs/algorithms.md §1.8), apart from the replacement gathered at the same pixel a frame later.
 constexpr uint64_t kEndSalt = 0x9e3779b97f4a7c15ull;
 
@@ -130,39 +211,85 @@ template <class R> R Store<R>::valueAt(const Scene &scene, const Persistent<R> &
 }
 
 template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStats &stats) {
+    const Timer timer;
+    const RayTimes embree0 = RayTiming::totals();
     const Scene &scene = c.accel.scene();
+    // The lives that end here, and the followed ones alive here since an earlier frame: their update decides (§1.9).
     std::vector<size_t> due;
     for (size_t i = 0; i < records.size(); ++i) {
         const Persistent<R> &p = records[i];
-        if (!p.endsAt(c.frame)) continue;
-        ++stats.expired;
-        if (stillSeen(c, positionAt(scene, p, c.frame), stats.cache.recordRays)) due.push_back(i);
+        if (p.endsAt(c.frame) || (p.followed && p.aliveAt(c.frame) && p.t0 < c.frame && c.frame >= p.checkAt)) due.push_back(i);
     }
-    std::vector<Persistent<R>> fresh(due.size());
+    const double floor = followFloor(records, due, c.job.temporal.tau);
+    std::vector<std::optional<Followed<R>>> updates(due.size());
     std::vector<RayCounters> rays(due.size());
     tbb::parallel_for(size_t(0), due.size(), [&](size_t k) {
+        const Persistent<R> &p = records[due[k]];
+        if (p.followed) updates[k] = followTo(c, p, rays[k]);
+    });
+    std::vector<uint8_t> seen(due.size(), 0);
+    for (size_t k = 0; k < due.size(); ++k) {
+        Persistent<R> &p = records[due[k]];
+        stats.cache.recordRays += rays[k];
+        rays[k] = RayCounters();
+        if (updates[k]) {
+            stats.strataRetraced += updates[k]->gather.retraced;
+            stats.strataReshaded += updates[k]->gather.reshaded;
+        }
+        if (!p.endsAt(c.frame)) {
+            // docs/algorithms.md §1.9: a followed life holds while its update stays within a^t of its birth value.
+            if (keepsFollowing(p, *updates[k], c, floor)) continue;
+            p.n = c.frame - p.t0;
+            ++stats.followEnded;
+        }
+        ++stats.expired;
+        seen[k] = stillSeen(c, positionAt(scene, p, c.frame), stats.cache.recordRays);
+    }
+    std::vector<Persistent<R>> fresh(due.size());
+    std::vector<uint8_t> byUpdate(due.size(), 0);
+    tbb::parallel_for(size_t(0), due.size(), [&](size_t k) {
+        if (!seen[k]) return;
         const Persistent<R> &old = records[due[k]];
         const Similarity d = toFrame(scene, old, c.frame);
         Persistent<R> &p = fresh[k];
         p.at = carried(old.at, d);
         p.moves = old.moves;
+        p.followed = follows(c, p);
+        p.checkAt = c.frame + 1;
         p.bornPose = old.moves ? pose(scene, old.at.object, c.frame) : Similarity();
         p.t0 = c.frame;
         p.pixel = old.pixel;
+        if (updates[k] && updates[k]->gather.staleness <= c.job.temporal.accuracy) {
+            p.born = updatedRecord(c, old, updates[k]->gather, &p.trace);
+            byUpdate[k] = 1;
+            return;
+        }
         PCG32 rng = recordRng(c.job.render, c.frame, old.pixel);
         p.born = gatherAt(old.born, p.at, movedFrame(recordFrame(old.born), d), c, rng, rays[k], &p.trace);
     });
     for (size_t k = 0; k < due.size(); ++k) {
         stats.cache.recordRays += rays[k];
+        Persistent<R> &old = records[due[k]];
+        if (!old.endsAt(c.frame)) continue;
+        old.trace = GatherTrace(); // its successor has its own
+        if (!seen[k]) continue;
         if (!finiteValue(fresh[k].born)) { // rejected where it is made: the old record's life ends without a successor
             ++stats.cache.rejectedRecords;
             continue;
         }
-        records[due[k]].successor = int(records.size());
+        stats.updated += byUpdate[k];
+        old.successor = int(records.size());
         records.push_back(std::move(fresh[k]));
         ++stats.replaced;
         ++stats.created;
     }
+    stats.secondsFollow += timer.seconds();
+    stats.embreeSecondsFollow += (RayTiming::totals() - embree0).seconds;
+}
+
+template <class R> void Store<R>::dropTraces(int t) {
+    for (Persistent<R> &p : records)
+        if (t == kNever || (!p.aliveAt(t) && !p.endsAt(t))) p.trace = GatherTrace();
 }
 
 template <class R> void Store<R>::fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const {
@@ -187,11 +314,11 @@ template <class R> void Store<R>::census(int t, TemporalFrameStats &stats) const
 }
 
 template <class R>
-void Store<R>::adopt(const StepContext &c, FrameCaches &caches, std::vector<PlacedRecord> &placed, bool radianceKind, std::vector<size_t> &ids,
+void Store<R>::adopt(const StepContext &c, FrameCaches &caches, PlacedRecords &placed, bool radianceKind, std::vector<size_t> &ids,
                      TemporalFrameStats &stats) {
     const Scene &scene = c.accel.scene();
     const auto &cacheRecords = cacheOf(caches, (R *)nullptr).records();
-    for (PlacedRecord &pr : placed) {
+    for (PlacedRecord &pr : placed.records) {
         if (pr.radiance != radianceKind) continue;
         Persistent<R> p;
         p.at = pr.at;
@@ -201,6 +328,8 @@ void Store<R>::adopt(const StepContext &c, FrameCaches &caches, std::vector<Plac
         p.t0 = c.frame;
         p.born = cacheRecords[pr.id];
         p.trace = std::move(pr.trace);
+        p.followed = follows(c, p);
+        p.checkAt = c.frame + 1;
         if (ids.size() <= pr.id) ids.resize(size_t(pr.id) + 1);
         ids[pr.id] = records.size();
         records.push_back(std::move(p));
@@ -235,8 +364,12 @@ template <class R> void Store<R>::detect(const StepContext &c, TemporalFrameStat
             Persistent<R> &p = records[cut[k]];
             if (p.t0 == c.frame) return;
             const Similarity d = toFrame(scene, p, c.frame);
+            std::optional<Followed<R>> u;
+            if (p.followed) u = followTo(c, p, rays[cut[k]]); // §1.9: a followed record's value now is its update
             PCG32 rng = recordRng(c.job.render, c.frame, p.pixel ^ kEndSalt);
-            const R e = gatherAt(p.born, carried(p.at, d), movedFrame(recordFrame(p.born), d), c, rng, rays[cut[k]], nullptr);
+            const R e = u && u->gather.staleness <= c.job.temporal.accuracy
+                            ? updatedRecord(c, p, u->gather, nullptr)
+                            : gatherAt(p.born, carried(p.at, d), movedFrame(recordFrame(p.born), d), c, rng, rays[cut[k]], nullptr);
             rejected[k] = !finiteValue(e);
             p.end = rejected[k] ? p.born : p.moves ? moved(e, d.inverse()) : e; // a rejected end value: the piece holds its birth value
         });
@@ -274,15 +407,18 @@ template <class R> void Store<R>::estimate(const StepContext &c, const StepConte
             p.view = recordView(p.trace, recordFrame(p.born), p.at.p, c.accel.bounds());
             p.view.touched = c.sources->touching(p.view, c.frame);
         }
-        if (!next || c.job.neverExpire) {
+        if (!next || c.job.neverExpire || p.followed) {
+            // A followed record needs no prediction: its updates measure its change at every frame (§1.9).
             p.n = c.job.neverExpire ? kNever : c.job.temporal.maxLifespan;
         } else {
             const R est = predicted(c, *next, p, born[k], rays[k]);
             p.n = lifespan(change(p.born, est, c.job.temporal.tau, floor), c.job.temporal.accuracy, c.job.temporal.maxLifespan);
-            if (finiteValue(est)) p.estimate = est; // a NaN estimate changes by NaN: n = 1, the born value
+            // Only extrapolation shades from the estimate; the other modes keep none (a record's worth of memory).
+            // A NaN estimate changes by NaN: n = 1, the born value.
+            if (c.job.mode == TemporalMode::Extrapolated && finiteValue(est)) p.estimate = est;
 
         }
-        p.trace = GatherTrace();
+        if (!p.followed || !next) p.trace = GatherTrace(); // at the last frame no later one updates it
     });
     for (const RayCounters &r : rays) stats.cache.recordRays += r;
 }

@@ -43,13 +43,18 @@ template <class R> struct Persistent {
     bool moves = false;         ///< sits on an animated object and follows it
     Similarity bornPose;        ///< that object's transform at t0
     int t0 = 0, n = kNever;     ///< birth frame and lifespan
-    std::optional<R> estimate;  ///< the reprojection estimate of its value at t0 + 1
+    std::optional<R> estimate;  ///< extrapolated: the reprojection estimate of its value at t0 + 1
     int successor = -1;         ///< its replacement at t0 + n (index in the same store)
     RecordView view;            ///< what its gather saw, for change detection (docs/algorithms.md §1.8)
     /// Interpolated, where a detected change ended its life: its value gathered at t0 + n - 1, the last frame before
     /// the change, which its piece of the chain ends at (it does not blend across the change into its successor).
     std::optional<R> end;
-    GatherTrace trace;          ///< its gather, until the estimate is made
+    /// Its gather follows it (docs/algorithms.md §1.9): a static record in a sequence whose changes are detected keeps
+    /// its gather for its life, is brought to each later frame by an update, ends where that update has changed by
+    /// more than a^t, and the update (shadow rays and the strata that moving sources can cross) is its successor.
+    bool followed = false;
+    int checkAt = 0;            ///< followed: the next frame its update is made at (docs/algorithms.md §1.9)
+    GatherTrace trace;          ///< its gather: until the estimate is made, or for the life of a followed record
     /// The radii neighbour clamping gave it at frames after t0, by frame: a clamping at frame t shrinks the record
     /// for frames t on only, so pass 2 of interpolated shades each frame with the radii in force at that frame
     /// (docs/algorithms.md §1.6).
@@ -77,8 +82,8 @@ template <class R> struct Persistent {
         else narrowed.push_back({t, radius, unclampedRadius});
     }
 
-    /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above but the trace (it lives only within
-    /// the birth frame), in order; read refuses an object not below `objects`, a lifespan below 1 and radii
+    /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above, in order, the trace only where it is
+    /// followed (a record's trace otherwise lives only within its birth frame); read refuses an object not below `objects`, a lifespan below 1 and radii
     /// narrowed at frames not after t0 or not ascending. The successor is the store's to check.
     void write(BinaryWriter &w) const;
     static Persistent read(BinaryReader &in, size_t objects);
@@ -96,15 +101,20 @@ public:
     /// The record's value at frame t by the temporal mode, placed at frame t.
     R valueAt(const Scene &scene, const Persistent<R> &p, int t, TemporalMode mode) const;
 
-    /// Ends the lives that end at frame t; a record still seen is replaced by a new one at the same point.
+    /// Ends the lives that end at frame t, and those of followed records whose light has changed by more than a^t
+    /// since their birth (docs/algorithms.md §1.9); a record still seen is replaced by a new one at the same point:
+    /// a followed one by its update, any other by a new gather.
     void expire(const StepContext &c, TemporalFrameStats &stats);
+    /// Frees the traces of the records not alive at frame t and not ending there: no frame from t on updates them
+    /// (t = kNever: every trace).
+    void dropTraces(int t);
     /// Inserts the records alive at frame t into the frame's cache, their index there in ids (cache id -> store index).
     void fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const;
     /// Counts the records alive at frame t and their lifespans.
     void census(int t, TemporalFrameStats &stats) const;
     /// Adopts the records the frame's placement passes made; records the radii neighbor clamping changed, from
     /// frame t on.
-    void adopt(const StepContext &c, FrameCaches &caches, std::vector<PlacedRecord> &placed, bool radianceKind, std::vector<size_t> &ids,
+    void adopt(const StepContext &c, FrameCaches &caches, PlacedRecords &placed, bool radianceKind, std::vector<size_t> &ids,
                TemporalFrameStats &stats);
     /// The lifespans of the records born at frame t, from the reprojection estimate of their light at t + 1
     /// (next: frame t + 1; null at the sequence's last frame).
@@ -125,6 +135,11 @@ struct TemporalSequence {
     std::vector<size_t> irradianceIds, radianceIds; ///< frame cache id -> store index, of the frame being built
 
     void fill(const StepContext &c, FrameCaches &caches, TemporalMode mode);
+    /// Both stores' Store::dropTraces.
+    void dropTraces(int t) {
+        irradiance.dropTraces(t);
+        radiance.dropTraces(t);
+    }
     /// The records alive at frame t (--debug-records).
     std::vector<RecordLife> lives(const Scene &scene, int t) const;
 };

@@ -23,7 +23,8 @@ void recordsPass(Accel &accel, Accel *nextAccel, const ShadingPlan &plan, const 
     seq.irradiance.expire(c, stats);
     seq.radiance.expire(c, stats);
     seq.fill(c, caches, job.mode);
-    std::vector<PlacedRecord> placed;
+    PlacedRecords placed;
+    placed.traces = !job.neverExpire; // the estimate and the view of §1.5, §1.8: records that never expire need neither
     placeRecords(c.frameContext(), caches, stats.cache, &placed);
     seq.irradiance.adopt(c, caches, placed, false, seq.irradianceIds, stats);
     seq.radiance.adopt(c, caches, placed, true, seq.radianceIds, stats);
@@ -82,6 +83,7 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
     std::optional<ChangeSources> sources;
     if (job.temporal.detectChanges && !job.neverExpire) sources.emplace(accel.scene(), job.firstFrame, job.lastFrame);
     const int firstRecords = std::max(job.firstFrame, state.recordsNext);
+    seq.dropTraces(firstRecords); // a resumed journal holds the traces of every followed record it made
     ProgressReporter records(uint64_t(std::max(0, job.lastFrame - firstRecords + 1)), "records (pass 1 of 2)", job.quiet || !twoPass);
     for (int t = firstRecords; t <= job.lastFrame; ++t) {
         TemporalFrameStats stats;
@@ -106,6 +108,7 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
         save(true);
     }
     records.done();
+    seq.dropTraces(kNever); // pass 1 is done: no frame updates a record again
     if (!twoPass) return;
     for (int t = std::max(job.firstFrame, state.shadeNext); t <= std::min(job.lastFrame, job.shadeLast); ++t) {
         TemporalFrameStats stats = state.passOne[size_t(t - job.firstFrame)];

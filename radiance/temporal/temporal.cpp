@@ -19,10 +19,11 @@ const EnumNames<TauKind> &tauKindNames() {
     return names;
 }
 
-// docs/algorithms.md §1.1: records never expire where no object or light moves, else interpolated.
+// docs/algorithms.md §1.1: one frame is a cache of its own, records never expire where no object or light moves, else
+// interpolated.
 TemporalPlan planTemporal(TemporalMode requested, bool lightingChanges, int frameCount) {
     if (requested != TemporalMode::Auto) return {requested, false, std::string("--temporal ") + temporalModeNames().name(requested)};
-    if (frameCount <= 1) return {TemporalMode::Lifespan, true, "auto: a single frame, records never expire"};
+    if (frameCount <= 1) return {TemporalMode::Off, false, "auto: a single frame, a cache of its own (nothing to keep for later frames)"};
     if (!lightingChanges) return {TemporalMode::Lifespan, true, "auto: no object or light moves (the camera may), records never expire"};
     return {TemporalMode::Interpolated, false, "auto: objects or lights move, interpolated temporal gradients"};
 }

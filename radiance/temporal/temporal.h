@@ -40,9 +40,10 @@ struct TemporalSettings {
     int maxLifespan = kNever;
     /// --change-detection: end a record's life where anything that moves can have changed its light. Default on.
     bool detectChanges = true;
-    /// --temporal-tau for radiance records, default irradiance (on glossy-spheres, 60 frames: 31% fewer records than
-    /// l2 at the same flicker and relMSE, README).
-    TauKind tau = TauKind::Irradiance;
+    /// --temporal-tau for radiance records, default band: the measure that sees light change direction (a reflection
+    /// sweeping across a glossy record), chosen by measurement (docs/algorithms.md §1.7). Irradiance records always
+    /// measure their irradiance.
+    TauKind tau = TauKind::Band;
 };
 
 /// off, lifespan, extrapolated, interpolated, auto.

@@ -104,7 +104,8 @@ TEST_CASE("frame profiles in every mode: Embree's calls are the frames' rays, an
             CHECK(p.embree.intersect == p.rays.camera + p.rays.indirect);
             CHECK(p.embree.occluded == p.rays.shadow);
             CHECK((p.shProjectionSeconds > 0.0) == (std::string(mode) == "radiance"));
-            CHECK((p.estimateEmbreeSeconds > 0.0) == (std::string(temporal) != "off"));
+            // Records on static geometry are followed: no estimate, updates at the ends of lives instead.
+            CHECK((p.estimateEmbreeSeconds + p.followEmbreeSeconds > 0.0) == (std::string(temporal) != "off"));
             checkTimes(p, seconds);
         }
 }

@@ -53,6 +53,23 @@ TEST_CASE("trc render as it comes simulates what the scene calls for: radiance c
     }
 }
 
+TEST_CASE("peak memory: a single frame in the default mode stays within 1.25x of --temporal off's", "[cli][memory]") {
+    // The default (--temporal auto) of one frame keeps nothing for later frames: no second copy of the records, no
+    // gather traces (about 35 kB a record). At 256x256 the traces alone were 4x the whole of --temporal off's peak.
+    test::TempDir dir;
+    auto peak = [&](const std::string &temporal) {
+        const std::string out = dir.file(temporal);
+        const Run r = runTrc(dir, "render " + test::sourcePath("scenes/glossy-spheres.json") + " --mode radiance --frames 0:0 --spp 1 --bounces 1 "
+                                  "--resolution 256x256 --quiet --temporal " + temporal + " --out " + out);
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        return nlohmann::json::parse(slurp(out + "/stats.json"))["peak_rss_mb"].get<double>();
+    };
+    const double off = peak("off"), automatic = peak("auto");
+    INFO("peak RSS: auto " << automatic << " MB, off " << off << " MB");
+    CHECK(automatic <= 1.25 * off);
+}
+
 TEST_CASE("light samples: auto gives one in pt and round(4/a) within 1..16 in the cache modes, a number wins", "[cli]") {
     // docs/algorithms.md §6.5: 4 at a = 1, 8 at a = 0.5, 2 at a = 2, 16 at a = 0.1 (40 clamped), 1 at a = 8 (0.5 rounded up).
     test::TempDir dir;

@@ -239,6 +239,7 @@ TEST_CASE("a reprojection estimate that is not finite (a light gone NaN at t + 1
     const CameraKey view{0.0f, Point3f(0, 3, 3), Point3f(0, 0, 0), Vector3f(0, 1, 0)};
     Step now(parseScene(test::gradientScene(false), "gradients.json"), view, 1);
     now.job.lightsMove = true; // the estimate re-shades its hits' direct light with frame t + 1's lights
+    now.job.mode = TemporalMode::Extrapolated; // the one mode that keeps estimates
     Scene nanLight = parseScene(test::gradientScene(false), "gradients.json");
     nanLight.lights[0].intensity = Color3f::Constant(std::numeric_limits<float>::quiet_NaN());
     const Step next(std::move(nanLight), view, 2);
@@ -252,6 +253,22 @@ TEST_CASE("a reprojection estimate that is not finite (a light gone NaN at t + 1
     CHECK(r.n == 1);
     CHECK_FALSE(r.estimate.has_value());
     CHECK(finiteValue(store.valueAt(now.scene, r, 1, TemporalMode::Extrapolated)));
+}
+
+TEST_CASE("only extrapolation keeps a record's reprojection estimate: the other modes never shade from it", "[temporal][memory]") {
+    const CameraKey view{0.0f, Point3f(0, 3, 3), Point3f(0, 0, 0), Vector3f(0, 1, 0)};
+    for (const TemporalMode mode : {TemporalMode::Lifespan, TemporalMode::Extrapolated, TemporalMode::Interpolated}) {
+        Step now(parseScene(test::gradientScene(false), "gradients.json"), view, 1);
+        now.job.mode = mode;
+        const Step next(parseScene(test::gradientScene(false), "gradients.json"), view, 2);
+        Store<IrradianceRecord> store = oneRecordAt(Point3f(0.1f, 0, 0.2f));
+        TemporalFrameStats stats;
+        store.expire(now.at(1), stats);
+        REQUIRE(store.records.size() == 2);
+        const StepContext then = next.at(2);
+        store.estimate(now.at(1), &then, stats);
+        CHECK(store.records[1].estimate.has_value() == (mode == TemporalMode::Extrapolated));
+    }
 }
 
 TEST_CASE("a record at the camera's eye is not still seen: it is dropped at the end of its life, not replaced", "[temporal][eye]") {

@@ -235,7 +235,9 @@ TEST_CASE("auto mode: a camera-only animation gets records that never expire, ne
     const TemporalPlan plan = planTemporal(TemporalMode::Auto, false, 6);
     CHECK(plan.neverExpire);
     CHECK(planTemporal(TemporalMode::Auto, true, 6).mode == TemporalMode::Interpolated);
-    CHECK(planTemporal(TemporalMode::Auto, true, 1).neverExpire); // one frame: nothing to reuse across
+    // One frame: nothing to reuse across frames, so nothing is kept for them (the frame's cache alone).
+    CHECK(planTemporal(TemporalMode::Auto, true, 1).mode == TemporalMode::Off);
+    CHECK(planTemporal(TemporalMode::Auto, false, 1).mode == TemporalMode::Off);
     CHECK(planTemporal(TemporalMode::Extrapolated, false, 6).mode == TemporalMode::Extrapolated);
     const auto seq = test::renderTemporal(scene, false, 0, 5, test::smallSettings(32, 32, 1, 1), TemporalMode::Auto);
     uint64_t later = 0;

@@ -1,8 +1,9 @@
-"""What the Python tools share: one-line input errors with exit status 2, and atomic table output."""
+"""What the Python tools share: one-line input errors with exit status 2, and atomic file and table output."""
 
 import argparse
 import os
 import sys
+import tempfile
 
 
 TRC_LUMINANCE = (0.212671, 0.715160, 0.072169)  # trc's luminance weights (core/util/math.h)
@@ -18,6 +19,23 @@ class Parser(argparse.ArgumentParser):
     def error(self, message):
         print(f"{self.prog}: error: {message}", file=sys.stderr)
         sys.exit(2)
+
+
+def write_atomic(path, text):
+    """Writes text to path through a temporary file in its folder and a rename: readers see the old file or the
+    new one, whole, and a failure leaves no partial file."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # mkstemp's 0600 otherwise
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def write_table(out_dir, lines):

@@ -178,16 +178,20 @@ class Page:
     def rel(self, path):
         return os.path.relpath(path, self.folder)
 
-    def hdr(self, key, rgb, label, exr=None):
-        self.images[key] = {"label": label, "hdr": hdr_payload(rgb), "exr": self.rel(exr) if exr else None,
+    def hdr(self, key, rgb, label, exr=()):
+        """Registers an HDR image; exr: the EXR file it is, or the files it is the mean of (for the browser test)."""
+        exr = [exr] if isinstance(exr, str) else list(exr)
+        self.images[key] = {"label": label, "hdr": hdr_payload(rgb), "exr": [self.rel(e) for e in exr],
                             "size": (rgb.shape[1], rgb.shape[0])}
         return key
 
-    def ldr(self, key, rgb8, label, cls="ldr"):
-        """Registers an LDR image; returns its <img> (the page decodes it from there, so place it once)."""
+    def ldr(self, key, rgb8, label, cls="ldr", file=None):
+        """Registers an LDR image; returns its <img> (the page decodes it from there, so place it once).
+        file: the PNG it shows, if it is one (for the browser test)."""
         h, w = rgb8.shape[:2]
         self.images[key] = {"label": label, "ldr": True, "size": (w, h)}
-        return (f'<img class="{cls}" data-image="{esc(key)}" data-width="{w}" data-height="{h}" alt="{esc(label)}" '
+        src = f' data-file="{esc(self.rel(file))}"' if file else ""
+        return (f'<img class="{cls}" data-image="{esc(key)}" data-width="{w}" data-height="{h}"{src} alt="{esc(label)}" '
                 f'style="width:{w * scale_for(w)}px;height:{h * scale_for(w)}px" src="{png_uri(rgb8)}">')
 
     def label(self, src):
@@ -403,7 +407,7 @@ def compare_report(args, folder):
     for f in overlays:
         rgb8 = read_png(os.path.join(folder, f))
         key = "overlay-" + f
-        overlay_html.append(f"<figure>{page.ldr(key, rgb8, 'records overlay ' + f)}<figcaption>{esc(f)}</figcaption></figure>")
+        overlay_html.append(f"<figure>{page.ldr(key, rgb8, 'records overlay ' + f, file=os.path.join(folder, f))}<figcaption>{esc(f)}</figcaption></figure>")
     sources = ["diffuse", "radiance", "reference", "relmse-diffuse", "relmse-radiance", "flip-diffuse", "flip-radiance"]
     sources += ["overlay-" + f for f in overlays if page.images["overlay-" + f]["size"] == (w, h)]
 
@@ -588,7 +592,7 @@ def sequence_report(args, folder, ref):
         figs = []
         for f in overlays:
             rgb8 = read_png(os.path.join(folder, f))
-            figs.append(f"<figure>{page.ldr('overlay-' + f, rgb8, f)}<figcaption>{esc(f)}</figcaption></figure>")
+            figs.append(f"<figure>{page.ldr('overlay-' + f, rgb8, f, file=os.path.join(folder, f))}<figcaption>{esc(f)}</figcaption></figure>")
         page.add(f'<section><h2>Records overlay</h2><p class="note">trc render --debug-records (the last frame).</p>'
                  f'<div class="row">{"".join(figs)}</div></section>')
     if isinstance(st.get("settings"), dict):
@@ -719,7 +723,7 @@ def study_report(args, folder):
         for f in sorted(os.listdir(pdir)):
             if f.endswith(".png"):
                 rgb8 = read_png(os.path.join(pdir, f))
-                figs.append(f'<figure>{page.ldr("plot-" + f, rgb8, f, "ldr plot")}'
+                figs.append(f'<figure>{page.ldr("plot-" + f, rgb8, f, "ldr plot", os.path.join(pdir, f))}'
                             f'<figcaption>plots/{esc(f)}</figcaption></figure>')
         if figs:
             page.add(f'<section><h2>The study\'s own plots (plots/*.png)</h2><div class="row">{"".join(figs)}</div></section>')
@@ -750,7 +754,7 @@ def validate_report(args, folder):
     for i, r in enumerate(results):
         scene, frame = get(results, f"{i}.scene", res_path, str), get(results, f"{i}.frame", res_path, int)
         name = os.path.splitext(os.path.basename(scene))[0]
-        trc_h, mi_h = halves(folder, name, frame)
+        trc_h, mi_h, files = halves(folder, name, frame)
         yt, ym = [vr.luminance(x) for x in trc_h], [vr.luminance(x) for x in mi_h]
         bt, set_, gt, _ = vr.noise_stats(*yt)
         bm, sem, gm, _ = vr.noise_stats(*ym)
@@ -769,8 +773,8 @@ def validate_report(args, folder):
         t_img, m_img = 0.5 * (trc_h[0] + trc_h[1]), 0.5 * (mi_h[0] + mi_h[1])
         h, w = t_img.shape[:2]
         key = f"{name}-{frame}"
-        page.hdr(f"trc-{key}", t_img, f"trc pt, {name} frame {frame}")
-        page.hdr(f"mi-{key}", m_img, f"Mitsuba 3, {name} frame {frame}")
+        page.hdr(f"trc-{key}", t_img, f"trc pt, {name} frame {frame}", files[0])
+        page.hdr(f"mi-{key}", m_img, f"Mitsuba 3, {name} frame {frame}", files[1])
         bmap = block_map(t_img, rel / tol, w, h)
         img = page.ldr(f"blocks-{key}", bmap, f"block map, {name} frame {frame}")
         cells = "".join(num(get(results, f"{i}.{c}", res_path), "results.json", f"{i}.{c}") for c in
@@ -790,7 +794,7 @@ def validate_report(args, folder):
 
 
 def halves(folder, name, frame):
-    """The two halves of trc and of Mitsuba for a scene and frame, as validate_reference.py writes them."""
+    """The two halves of trc and of Mitsuba for a scene and frame, as validate_reference.py writes them, and their files."""
     tdir, mdir = os.path.join(folder, "trc"), os.path.join(folder, "mitsuba")
     pat_t = re.compile(re.escape(f"{name}_f{frame:04d}_s") + r"(\d+)")
     pat_m = re.compile(re.escape(f"{name}_frame_{frame:04d}_s") + r"(\d+)\.exr")
@@ -799,12 +803,13 @@ def halves(folder, name, frame):
     if len(seeds_t) != 2 or seeds_t != seeds_m:
         raise InputError(f"{folder}: expected two halves of {name} frame {frame} in trc/ and mitsuba/ "
                          f"(trc/{name}_f{frame:04d}_sS/, mitsuba/{name}_frame_{frame:04d}_sS.exr), found seeds {seeds_t} and {seeds_m}")
-    trc = [flicker.read_exr(os.path.join(tdir, f"{name}_f{frame:04d}_s{s}", f"frame_{frame:04d}.exr")) for s in seeds_t]
-    mi = [flicker.read_exr(os.path.join(mdir, f"{name}_frame_{frame:04d}_s{s}.exr")) for s in seeds_m]
+    files = ([os.path.join(tdir, f"{name}_f{frame:04d}_s{s}", f"frame_{frame:04d}.exr") for s in seeds_t],
+             [os.path.join(mdir, f"{name}_frame_{frame:04d}_s{s}.exr") for s in seeds_m])
+    trc, mi = [flicker.read_exr(p) for p in files[0]], [flicker.read_exr(p) for p in files[1]]
     for x in trc[1:] + mi:
         if x.shape != trc[0].shape:
             raise InputError(f"{folder}: the halves of {name} frame {frame} differ in size")
-    return trc, mi
+    return trc, mi, files
 
 
 def block_map(img, score, w, h):

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """tools/report.py's pages in a real browser: headless Chromium (Debian's chromium + chromium-driver) via selenium.
 
-    tools/test_report.py --trc PATH --out DIR [--report tools/report.py]
+    tools/test_report.py --trc PATH --out DIR [--report tools/report.py] [--reuse]
 
 Makes small real outputs with trc (a `trc compare` folder with a records overlay, a `trc render` sequence and its
 pt reference, a `tools/farm` sequence, a quick `tools/study` and a quick `tools/validate_reference.py`), writes each
@@ -42,7 +42,7 @@ import flicker  # noqa: E402
 
 SEQ_SCENE = os.path.join(ROOT, "scenes", "moving-light.json")
 CMP_SCENE = os.path.join(ROOT, "scenes", "glossy-spheres.json")
-SMALL = ["--resolution", "32x32", "--spp", "2"]
+SMALL = ["--resolution", "40x24", "--spp", "2"]  # not square: a swapped width and height shows
 FRAMES = "0:3"
 
 failures = []
@@ -84,15 +84,15 @@ def make_outputs(trc, out):
     os.makedirs(d["seq"])
     run([trc, "render", SEQ_SCENE, "--frames", FRAMES, *SMALL, "--quiet", "--out", d["seq"],
          "--debug-records", os.path.join(d["seq"], "records.png")])
-    run([trc, "render", SEQ_SCENE, "--frames", FRAMES, "--mode", "pt", "--resolution", "32x32", "--spp", "8",
+    run([trc, "render", SEQ_SCENE, "--frames", FRAMES, "--mode", "pt", "--resolution", "40x24", "--spp", "8",
          "--quiet", "--out", d["ref"]])
     run([py, os.path.join(ROOT, "tools", "farm.py"), "render", SEQ_SCENE, "--out", d["farm"], "--workers", "1",
          "--frames", FRAMES, *SMALL, "--trc", trc, "--quiet"])
     run([py, os.path.join(ROOT, "tools", "study.py"), "--quick", "--no-mitsuba", "--scenes", CMP_SCENE, "--frames", "0:1",
-         "--resolution", "16x16", "--ref-spp", "8", "--trc", trc, "--out", d["study"],
+         "--resolution", "24x16", "--ref-spp", "8", "--trc", trc, "--out", d["study"],
          "--cache-dir", os.path.join(out, "study-cache"), "--quiet"])
     run([py, os.path.join(ROOT, "tools", "validate_reference.py"), "--quick", "--scenes", os.path.join(ROOT, "scenes", "cornell-box.json"),
-         "--frames", "0", "--resolution", "24x24", "--spp", "8", "--trc", trc, "--out", d["val"]], ok=(0, 1))
+         "--frames", "0", "--resolution", "32x24", "--spp", "8", "--trc", trc, "--out", d["val"]], ok=(0, 1))
     print(f"outputs made in {time.monotonic() - t0:.1f} s", flush=True)
     return d
 
@@ -184,10 +184,10 @@ def console_errors(drv, name):
 
 
 def canvas_pixels(drv, el):
-    """(h, w, 3) int array of a canvas's pixels."""
-    w, h, data = drv.execute_script(
-        "const c = arguments[0]; return [c.width, c.height, Array.from(c.getContext('2d').getImageData(0, 0, c.width, c.height).data)];", el)
-    return np.array(data, np.int64).reshape(h, w, 4)[:, :, :3]
+    """(h, w, 3) int array of a canvas's pixels (through a lossless PNG of it, faster than a list of numbers)."""
+    import base64
+    uri = drv.execute_script("return arguments[0].toDataURL('image/png');", el)
+    return png_pixels(base64.b64decode(uri.split(",", 1)[1]))
 
 
 def expected(folder, spec, exposure=0.0):
@@ -200,18 +200,44 @@ def close(a, b):
     return a is not None and b is not None and a.shape == b.shape and int(np.abs(a - b).max()) <= 1
 
 
-def check_images(drv, name, folder, data):
+def img_pixels(drv, el):
+    """(h, w, 3) int array of an <img> as the browser decoded it (drawn into a canvas, read back losslessly)."""
+    import base64
+    uri = drv.execute_script(
+        "const i = arguments[0], c = document.createElement('canvas'); c.width = i.naturalWidth; c.height = i.naturalHeight;"
+        "c.getContext('2d').drawImage(i, 0, 0); return c.toDataURL('image/png');", el)
+    return png_pixels(base64.b64decode(uri.split(",", 1)[1]))
+
+
+def png_pixels(source):
+    """(h, w, 3) int array of a PNG (a path or bytes) decoded by Pillow, which refuses truncated files; None if it cannot."""
+    import io
     from PIL import Image
+    try:
+        with Image.open(io.BytesIO(source) if isinstance(source, bytes) else source) as im:
+            return np.asarray(im.convert("RGB"), np.int64)
+    except Exception as e:  # Pillow raises several kinds
+        print(f"  cannot decode: {e}")
+        return None
+
+
+def check_images(drv, name, folder, data):
+    import base64
     from selenium.webdriver.common.by import By
     imgs = drv.find_elements(By.CSS_SELECTOR, "img")
     for el in imgs:
+        key = el.get_attribute("data-image")
         nat = drv.execute_script("return [arguments[0].complete, arguments[0].naturalWidth, arguments[0].naturalHeight]", el)
         want = [True, int(el.get_attribute("data-width")), int(el.get_attribute("data-height"))]
-        check(nat == want, f"{name}: <img {el.get_attribute('data-image')}> decoded as {nat}, want {want}")
+        check(nat == want, f"{name}: <img {key}> decoded as {nat}, want {want}")
+        src = el.get_attribute("src")
+        ref = png_pixels(base64.b64decode(src.split(",", 1)[1])) if src.startswith("data:image/png;base64,") else None
+        check(ref is not None and np.array_equal(img_pixels(drv, el), ref),
+              f"{name}: <img {key}>: the browser's pixels are not those of its PNG data (or the data is no whole PNG)")
         if el.get_attribute("data-file"):
-            with Image.open(os.path.join(folder, el.get_attribute("data-file"))) as im:
-                check(list(im.size) == want[1:], f"{name}: <img {el.get_attribute('data-image')}>: page says {want[1:]}, "
-                      f"the file is {im.size}")
+            file_px = png_pixels(os.path.join(folder, el.get_attribute("data-file")))
+            check(file_px is not None and ref is not None and np.array_equal(file_px, ref),
+                  f"{name}: <img {key}> is not {el.get_attribute('data-file')}")
     decoded = drv.execute_script("const o = {}; for (const [k, v] of Object.entries(TRC.IMAGES)) o[k] = [v.w, v.h]; return o;")
     n_hdr = 0
     for key, spec in data["images"].items():
@@ -430,6 +456,7 @@ def main():
     p.add_argument("--trc", required=True)
     p.add_argument("--out", required=True, help="scratch folder (emptied first)")
     p.add_argument("--report", default=os.path.join(ROOT, "tools", "report.py"), help="the report.py to test")
+    p.add_argument("--reuse", action="store_true", help="keep the trc outputs an earlier run left in --out (to try a changed report.py)")
     args = p.parse_args()
     t0 = time.monotonic()
     drv, why = browser()
@@ -441,10 +468,18 @@ def main():
         return 77
     try:
         out = os.path.abspath(args.out)
-        shutil.rmtree(out, ignore_errors=True)
-        os.makedirs(out)
         trc = os.path.abspath(args.trc)
-        d = make_outputs(trc, out)
+        made = os.path.join(out, "outputs.json")
+        if args.reuse and os.path.exists(made):
+            with open(made) as f:
+                d = json.load(f)
+            shutil.rmtree(os.path.join(out, "bad"), ignore_errors=True)
+        else:
+            shutil.rmtree(out, ignore_errors=True)
+            os.makedirs(out)
+            d = make_outputs(trc, out)
+            with open(made, "w") as f:
+                json.dump(d, f)
         pages = make_reports(os.path.abspath(args.report), d, out)
         check_report(drv, "cmp", pages["cmp"], d["cmp"], derived_compare(d["cmp"]),
                      ["modes.radiance.relmse_all", "modes.diffuse.seconds", "ratios.seconds"])

@@ -80,10 +80,17 @@ foreach(case same-pixels kill-worker kill-client bad-input)
             --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/farm-tests)
   set_tests_properties(farm_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RESOURCE_LOCK dask_farm)
 endforeach()
+# tools/report.py's HTML reports of every kind in headless Chromium through selenium (tools/test_report.py; setup.sh
+# installs Debian's chromium and chromium-driver). Without the browser "not run" (skipped); under CI=true a failure.
+# Its tools/farm run uses an embedded LocalCluster, so it takes the farm tests' lock.
+add_test(NAME report_browser
+  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_report.py
+          --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/report-tests)
+set_tests_properties(report_browser PROPERTIES TIMEOUT 240 RESOURCE_LOCK dask_farm)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
-  PROPERTIES SKIP_RETURN_CODE 77)
+  report_browser PROPERTIES SKIP_RETURN_CODE 77)
 # Label "venv": the tests of tools/ in the venv. The sanitizer suite (CMakePresets.json, asan) leaves them out: they test
 # Python tools, whose C++ paths the suite covers already; the release suite runs them.
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
-  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input PROPERTIES LABELS venv)
+  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input report_browser PROPERTIES LABELS venv)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

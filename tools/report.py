@@ -15,6 +15,7 @@ Page style and script: tools/report_page.css, tools/report_page.js. No network, 
 Exit status: 0, 2 on bad input (one line naming the file and key; nothing written), 1 on failure.
 """
 
+import argparse
 import base64
 import csv
 import html
@@ -828,7 +829,7 @@ def block_map(img, score, w, h):
 # ---------------------------------------------------------------- main
 
 def main(argv=None):
-    p = Parser(prog=PROG, description="One self-contained HTML report of a trc output folder (see the module docstring).")
+    p = Parser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("folder", metavar="OUT_DIR", help="a trc compare, trc render, tools/farm, tools/study or validate_reference.py folder")
     p.add_argument("--ref", metavar="REF_DIR", help="sequences: a reference sequence's folder (frame_NNNN.exr) (default: none)")
     p.add_argument("--out", metavar="FILE.html", help="the report (default: OUT_DIR/report.html)")

@@ -17,6 +17,8 @@ bad-input cases (exit 2, one line naming the file or key, nothing written), then
             left image's, right of it the right image's, and the shown pixels change
   scrubber  (sequences) the arrow keys and the play button: the label's frame, the canvas's data-frame and its
             pixels are those of the named frame's EXR
+  study     every Pareto plot rings one point, the default run's (radiance + interpolated at the sweeps' spp)
+  blocks    (validate) the share of green blocks in each block map is results.json's share of agreeing blocks
   numbers   every number cell equals its file's value (stats.json, compare.json, results.json, results.csv, a
             run's stats.json) exactly in data-value and to the shown digits in its text; derived numbers (ended
             records, frame jumps, flicker against `trc diff --json`, FLIP) are recomputed here
@@ -169,7 +171,7 @@ def browser():
 def open_page(drv, path, name):
     drv.get("file://" + os.path.abspath(path))
     t0 = time.monotonic()
-    while time.monotonic() - t0 < 30:
+    while time.monotonic() - t0 < 15:
         state = drv.execute_script("return [document.body.dataset.ready || null, document.body.dataset.error || null]")
         if state[0] or state[1]:
             break
@@ -430,6 +432,44 @@ def derived_compare(folder):
     return d
 
 
+def check_study_defaults(drv, name, folder):
+    """Every Pareto plot rings one point, the default run: radiance + interpolated (grid) at the sweeps' spp."""
+    from selenium.webdriver.common.by import By
+    with open(os.path.join(folder, "results.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    sweep_spp = {r["spp"] for r in rows if r["group"].startswith("sweep")}
+    default = [r["run"] for r in rows if r["group"] == "grid" and r["mode"] == "radiance" and r["temporal"] == "interpolated"
+               and r["spp"] in sweep_spp]
+    check(len(default) == 1, f"{name}: results.csv has {len(default)} default runs, not 1 (the check could not work)")
+    plots = drv.find_elements(By.CSS_SELECTOR, "svg.plot")
+    check(len(plots) >= 2, f"{name}: {len(plots)} Pareto plots, want error and flicker at least")
+    for i, svg in enumerate(plots):
+        marks = svg.find_elements(By.CSS_SELECTOR, "circle.default-mark")
+        tips = [m.get_attribute("textContent") for m in marks]
+        check(len(marks) == 1 and default and tips[0].startswith(default[0] + ":"),
+              f"{name}: plot {i}: default marks {tips}, want one on {default}")
+
+
+def check_block_maps(drv, name, folder):
+    """Each block map's green blocks (agree) are results.json's share of agreeing blocks."""
+    from selenium.webdriver.common.by import By
+    with open(os.path.join(folder, "results.json")) as f:
+        results = json.load(f)
+    n = 0
+    for r in results:
+        key = f"blocks-{os.path.splitext(os.path.basename(r['scene']))[0]}-{r['frame']}"
+        els = drv.find_elements(By.CSS_SELECTOR, f'img[data-image="{key}"]')
+        if not check(len(els) == 1, f"{name}: no block map {key}"):
+            continue
+        px = img_pixels(drv, els[0])
+        h, w = (px.shape[0] // 8) * 8, (px.shape[1] // 8) * 8
+        b = px[:h, :w].reshape(h // 8, 8, w // 8, 8, 3).mean(axis=(1, 3))
+        share = float(np.mean(b[..., 1] > b[..., 0]))
+        check(abs(share - r["blocks"]) < 1e-9, f"{name}: block map {key}: {share:.3f} of the blocks green, results.json says {r['blocks']}")
+        n += 1
+    check(n > 0, f"{name}: no block map checked")
+
+
 def check_report(drv, name, html, folder, derived, want_numbers):
     from selenium.webdriver.common.by import By
     t0 = time.monotonic()
@@ -443,6 +483,10 @@ def check_report(drv, name, html, folder, derived, want_numbers):
     n_sliders = check_sliders(drv, name, folder, data)
     if name in ("seq", "farm"):
         check_scrubber(drv, name, folder, data)
+    if name == "study":
+        check_study_defaults(drv, name, folder)
+    if name == "val":
+        check_block_maps(drv, name, folder)
     n_file, n_derived = check_numbers(drv, name, folder, derived)
     for key in want_numbers:
         check(drv.find_elements(By.CSS_SELECTOR, f'td.num[data-key="{key}"]'), f"{name}: no cell for {key}")

@@ -391,7 +391,8 @@ def compare_report(args, folder):
         if imgs[name].shape[1] != get(cj, "resolution.0", cj_path, int) or imgs[name].shape[0] != get(cj, "resolution.1", cj_path, int):
             raise InputError(f"{p}: {imgs[name].shape[1]}x{imgs[name].shape[0]}, but {cj_path} says resolution {res}")
     ref_kind = get(cj, "reference", cj_path, str)
-    ref_label = f"reference (pt {get(cj, 'ref_spp', cj_path, int)} spp)" if ref_kind == "pt" else f"reference ({ref_kind})"
+    ref_desc = f"pt {get(cj, 'ref_spp', cj_path, int)} spp" if ref_kind == "pt" else ref_kind
+    ref_label = f"reference ({ref_desc})"
     h, w = imgs["diffuse"].shape[:2]
     page = Page(f"trc compare: {scene} frame {frame}", folder)
     labels = {"diffuse": "diffuse mode", "radiance": "radiance mode", "reference": ref_label}
@@ -412,7 +413,7 @@ def compare_report(args, folder):
     sources = ["diffuse", "radiance", "reference", "relmse-diffuse", "relmse-radiance", "flip-diffuse", "flip-radiance"]
     sources += ["overlay-" + f for f in overlays if page.images["overlay-" + f]["size"] == (w, h)]
 
-    page.add(f'<section><p>{esc(scene)}, frame {frame}, {w}x{h}; reference: {esc(ref_label)}; '
+    page.add(f'<section><p>{esc(scene)}, frame {frame}, {w}x{h}; reference: {esc(ref_desc)}; '
              f'trc {esc(st.get("trc_version", "?"))}. Click an image to zoom there.</p>'
              f'<div class="row">{page.view("diffuse")}{page.view("radiance")}{page.view("reference")}</div></section>')
     page.add(f"<section>{page.wipe(sources, 'radiance', 'reference', 'Slider: any two images')}</section>")

@@ -484,10 +484,10 @@ def sequence_report(args, folder, ref):
     page.sequences["test"] = {"frames": numbers, "images": [f"f{f}" for f in numbers], "label": "rendered", "size": (w, h)}
     metrics = None
     if ref is not None:
-        pairs = flicker.paired_frames(folder, ref)
-        extra = sorted(set(pairs) - set(numbers))
-        if extra:
-            raise InputError(f"{flicker.frame_path(folder, extra[0])}: not listed in {st_path}")
+        have = set(flicker.frame_numbers(ref))
+        lack = [f for f in numbers if f not in have]
+        if lack:
+            raise InputError(f"{flicker.frame_path(ref, lack[0])}: no such file (--ref must hold every frame {st_path} lists)")
         for f in numbers:
             p = flicker.frame_path(ref, f)
             img = flicker.read_exr(p)
@@ -669,7 +669,7 @@ def study_report(args, folder):
         rows.append(row)
     page = Page(f"tools/study: {os.path.basename(os.path.abspath(folder))}", folder)
     first = next((line for line in summary.splitlines() if line.startswith("`tools/study")), "")
-    page.add(f'<section><p>{markdown(first) if first else ""}</p><p class="note">Pareto plots drawn in the page from '
+    page.add(f'<section>{markdown(first) if first else ""}<p class="note">Pareto plots drawn in the page from '
              'results.csv: one colour per family, its front as a step line, sweep runs hollow, the default run '
              '(radiance + interpolated at the sweeps\' spp, the centre of every sweep) ringed. Hover a point for its run.</p></section>')
     scenes = list(dict.fromkeys(r["scene"] for r in rows))

@@ -131,7 +131,10 @@ def make_reports(report, d, out):
              ("stats.json with a string for seconds", [broken], "stats.json: key 'total_seconds' is not a number",
               lambda: json.dump({**doc, "total_seconds": "fast"}, open(stats, "w"))),
              ("--ref on a compare folder", [d["cmp"], "--ref", d["ref"]], "--ref: only for a sequence folder", None),
-             ("--ref with other frames", [d["seq"], "--ref", os.path.join(bad, "empty")], "holds no frame_NNNN.exr", None)]
+             ("--ref without frames", [d["seq"], "--ref", os.path.join(bad, "empty")], "holds no frame_NNNN.exr", None),
+             ("--ref without a frame", [d["seq"], "--ref", os.path.join(bad, "ref-short")], "frame_0003.exr: no such file",
+              lambda: (shutil.copytree(d["ref"], os.path.join(bad, "ref-short")),
+                       os.remove(os.path.join(bad, "ref-short", "frame_0003.exr"))))]
     for what, argv, expect, setup in cases:
         if setup:
             setup()

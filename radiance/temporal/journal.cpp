@@ -3,16 +3,127 @@
 #include "core/util/binary_io.h"
 #include "radiance/temporal/record_store.h"
 
+#include <cmath>
+
 namespace trc {
 
 namespace {
 
+/// How a journal entry holds a new record's gather trace.
+enum class TraceKind : uint8_t {
+    None = 0,    ///< it has none (not followed, or nothing will update it)
+    Whole = 1,   ///< every stratum (GatherTrace::write)
+    Changes = 2  ///< the strata that differ from its predecessor's trace, field by field (an update's successor)
+};
+
+/// Which fields of a stratum differ from the predecessor's: bits of a changed stratum's mask.
+enum : uint8_t { kRadiance = 1, kDistance = 2, kHit = 4, kDirect = 8, kDirectTraced = 16 };
+
+bool sameHit(const Hit &a, const Hit &b) {
+    return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim;
+}
+
+/// Whether trace b can be written as changes from a: the same strata, directions and streams.
+bool changesFrom(const GatherTrace &a, const GatherTrace &b) {
+    return !a.hits.empty() && a.key == b.key && a.strata.M == b.strata.M && a.strata.N == b.strata.N && a.strata.kind == b.strata.kind &&
+           a.strata.dirs == b.strata.dirs;
+}
+
+void writeChanges(BinaryWriter &w, const GatherTrace &a, const GatherTrace &b) {
+    std::vector<std::pair<uint32_t, uint8_t>> changed;
+    for (size_t i = 0; i < b.hits.size(); ++i) {
+        const uint8_t mask = uint8_t((a.strata.radiance[i] != b.strata.radiance[i]).any() ? kRadiance : 0) |
+                             uint8_t(a.strata.distance[i] != b.strata.distance[i] ? kDistance : 0) | uint8_t(sameHit(a.hits[i], b.hits[i]) ? 0 : kHit) |
+                             uint8_t((a.direct[i] != b.direct[i]).any() ? kDirect : 0) | uint8_t((a.directTraced[i] != b.directTraced[i]).any() ? kDirectTraced : 0);
+        if (mask) changed.emplace_back(uint32_t(i), mask);
+    }
+    w.put(uint64_t(changed.size()));
+    for (const auto &[i, mask] : changed) {
+        w.put(i);
+        w.put(mask);
+        if (mask & kRadiance) w.putFixed(b.strata.radiance[i]);
+        if (mask & kDistance) w.put(b.strata.distance[i]);
+        if (mask & kHit) {
+            w.put(b.hits[i].t);
+            w.putFixed(b.hits[i].p);
+            w.putFixed(b.hits[i].ng);
+            w.putFixed(b.hits[i].ns);
+            w.put(b.hits[i].object);
+            w.put(b.hits[i].prim);
+        }
+        if (mask & kDirect) w.putFixed(b.direct[i]);
+        if (mask & kDirectTraced) w.putFixed(b.directTraced[i]);
+    }
+}
+
+void readChanges(BinaryReader &in, GatherTrace &g, size_t objects) {
+    for (size_t n = in.count(5); n > 0; --n) {
+        const uint32_t i = in.get<uint32_t>();
+        const uint8_t mask = in.get<uint8_t>();
+        if (i >= g.hits.size()) in.fail("a change of stratum " + std::to_string(i) + " of " + std::to_string(g.hits.size()));
+        if (mask & kRadiance) in.getFixed(g.strata.radiance[i]);
+        if (mask & kDistance) in.get(g.strata.distance[i]);
+        if (mask & kHit) {
+            Hit &h = g.hits[i];
+            in.get(h.t);
+            in.getFixed(h.p);
+            in.getFixed(h.ng);
+            in.getFixed(h.ns);
+            in.get(h.object);
+            in.get(h.prim);
+            if (std::isfinite(h.t) && h.object >= objects) in.fail("a gather hit on object " + std::to_string(h.object));
+        }
+        if (mask & kDirect) in.getFixed(g.direct[i]);
+        if (mask & kDirectTraced) in.getFixed(g.directTraced[i]);
+    }
+}
+
+/// Record i's trace in a journal entry: none, whole, or as the changes from its predecessor's (which the store still
+/// holds: a life that ends at t keeps its trace through t).
+template <class R> void writeTrace(BinaryWriter &w, const Store<R> &store, size_t i, const std::vector<int> &predecessor) {
+    const GatherTrace &g = store.records[i].trace;
+    if (g.hits.empty()) {
+        w.put(TraceKind::None);
+        return;
+    }
+    const int j = predecessor[i];
+    if (j >= 0 && changesFrom(store.records[size_t(j)].trace, g)) {
+        w.put(TraceKind::Changes);
+        w.put(int32_t(j));
+        writeChanges(w, store.records[size_t(j)].trace, g);
+        return;
+    }
+    w.put(TraceKind::Whole);
+    g.write(w);
+}
+
+template <class R> void readTrace(BinaryReader &in, Store<R> &store, size_t i, size_t objects) {
+    GatherTrace &g = store.records[i].trace;
+    const TraceKind kind = in.get<TraceKind>();
+    if (kind == TraceKind::None) return;
+    if (kind == TraceKind::Whole) {
+        g = GatherTrace::read(in, objects);
+        return;
+    }
+    if (kind != TraceKind::Changes) in.fail("a gather trace of kind " + std::to_string(int(kind)));
+    const int j = in.get<int32_t>();
+    if (j < 0 || size_t(j) >= i || store.records[size_t(j)].trace.hits.empty() || store.records[size_t(j)].successor != int(i))
+        in.fail("record " + std::to_string(i) + "'s trace as changes from record " + std::to_string(j) + ", which holds none or is not its predecessor");
+    g = store.records[size_t(j)].trace;
+    readChanges(in, g, objects);
+}
+
 /// One store's part of a journal entry after pass 1 of frame t: the records made since the last entry (from
 /// index `since`), then what frame t changed in the older ones: the radii in force at t of those alive at t
 /// (neighbour clamping, from frame t on), the successors of those whose life ended at t, the lifespans and end
-/// values change detection gave those alive at t, and the frames of their next updates (followed records).
+/// values change detection gave those alive at t, and the frames of their next updates (followed records); then the
+/// new records' gather traces (followed records, docs/algorithms.md §1.9): none, whole, or, for an update's successor,
+/// the strata that differ from its predecessor's trace (for a re-shaded hit only its radiance and direct light).
 template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, size_t since, int t) {
     w.put(uint64_t(store.records.size() - since));
+    std::vector<int> predecessor(store.records.size(), -1);
+    for (size_t j = 0; j < store.records.size(); ++j)
+        if (store.records[j].successor >= 0) predecessor[size_t(store.records[j].successor)] = int(j);
     for (size_t i = since; i < store.records.size(); ++i) store.records[i].write(w);
     std::vector<uint32_t> touched;
     for (size_t i = 0; i < since; ++i) {
@@ -32,12 +143,17 @@ template <class R> void writeStoreEntry(BinaryWriter &w, const Store<R> &store, 
         w.put(uint8_t(p.end.has_value()));
         if (p.end) p.end->write(w);
     }
+    // The new records' traces last, once the successors above say whose update each is.
+    for (size_t i = since; i < store.records.size(); ++i) writeTrace(w, store, i, predecessor);
 }
 
 /// Replays one store's part of an entry; refuses updates of records it does not hold and successors outside the store.
 template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t objects, int t) {
     const size_t since = store.records.size();
-    for (size_t n = in.count(1); n > 0; --n) store.records.push_back(Persistent<R>::read(in, objects));
+    for (size_t n = in.count(1); n > 0; --n) {
+        store.records.push_back(Persistent<R>::read(in, objects));
+        store.records.back().trace = GatherTrace();
+    }
     const size_t touched = in.count(20);
     for (size_t k = 0; k < touched; ++k) {
         const uint32_t i = in.get<uint32_t>();
@@ -54,6 +170,7 @@ template <class R> void readStoreEntry(BinaryReader &in, Store<R> &store, size_t
     for (size_t i = 0; i < store.records.size(); ++i)
         if (store.records[i].successor < -1 || store.records[i].successor >= int64_t(store.records.size()))
             in.fail("record " + std::to_string(i) + " has successor " + std::to_string(store.records[i].successor));
+    for (size_t i = since; i < store.records.size(); ++i) readTrace(in, store, i, objects);
 }
 
 } // namespace
@@ -74,6 +191,7 @@ void readTemporalJournal(BinaryReader &in, size_t objects, TemporalState &state)
         const int t = in.get<int32_t>(); // the frame whose radii the entry sets
         readStoreEntry(in, state.sequence->irradiance, objects, t);
         readStoreEntry(in, state.sequence->radiance, objects, t);
+        state.sequence->dropTraces(t + 1); // what the next entry's changes start from, and the lives that go on
         for (size_t n = in.count(1); n > 0; --n) state.passOne.push_back(TemporalFrameStats::read(in));
     }
     state.journaled = {state.sequence->irradiance.records.size(), state.sequence->radiance.records.size(), state.passOne.size()};

@@ -26,7 +26,6 @@ template <class R> void Persistent<R>::write(BinaryWriter &w) const {
     }
     w.put(uint8_t(followed));
     w.put(int32_t(checkAt));
-    if (followed) trace.write(w);
 }
 
 template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t objects) {
@@ -53,7 +52,6 @@ template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t ob
     }
     p.followed = in.get<uint8_t>() != 0;
     p.checkAt = in.get<int32_t>();
-    if (p.followed) p.trace = GatherTrace::read(in, objects);
     return p;
 }
 

@@ -213,6 +213,7 @@ template <class R> R Store<R>::valueAt(const Scene &scene, const Persistent<R> &
 template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStats &stats) {
     const Timer timer;
     const RayTimes embree0 = RayTiming::totals();
+    dropTraces(c.frame); // the lives that ended at t - 1 kept theirs for that frame's journal entry
     const Scene &scene = c.accel.scene();
     // The lives that end here, and the followed ones alive here since an earlier frame: their update decides (§1.9).
     std::vector<size_t> due;
@@ -271,7 +272,6 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
         stats.cache.recordRays += rays[k];
         Persistent<R> &old = records[due[k]];
         if (!old.endsAt(c.frame)) continue;
-        old.trace = GatherTrace(); // its successor has its own
         if (!seen[k]) continue;
         if (!finiteValue(fresh[k].born)) { // rejected where it is made: the old record's life ends without a successor
             ++stats.cache.rejectedRecords;

@@ -82,8 +82,8 @@ template <class R> struct Persistent {
         else narrowed.push_back({t, radius, unclampedRadius});
     }
 
-    /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above, in order, the trace only where it is
-    /// followed (a record's trace otherwise lives only within its birth frame); read refuses an object not below `objects`, a lifespan below 1 and radii
+    /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above but the trace, in order (the records
+    /// journal writes a followed record's trace, radiance/temporal/journal.cpp); read refuses an object not below `objects`, a lifespan below 1 and radii
     /// narrowed at frames not after t0 or not ascending. The successor is the store's to check.
     void write(BinaryWriter &w) const;
     static Persistent read(BinaryReader &in, size_t objects);
@@ -106,7 +106,8 @@ public:
     /// a followed one by its update, any other by a new gather.
     void expire(const StepContext &c, TemporalFrameStats &stats);
     /// Frees the traces of the records not alive at frame t and not ending there: no frame from t on updates them
-    /// (t = kNever: every trace).
+    /// (t = kNever: every trace). A life that ends at t keeps its trace through t: frame t's journal entry writes its
+    /// successor's trace as the changes from it.
     void dropTraces(int t);
     /// Inserts the records alive at frame t into the frame's cache, their index there in ids (cache id -> store index).
     void fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const;

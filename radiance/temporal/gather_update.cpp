@@ -96,7 +96,7 @@ UpdatedGather updateGather(const GatherContext &g, const ChangeSources &sources,
             PCG32 rng = stratumRng(born.key, i, StratumStream::Direct);
             c.now = {born.strata.radiance[i], born.strata.distance[i], born.hits[i], Color3f::Zero()};
             if (!sp.material->isEmitter()) c.now.direct = directLight(g.accel, g.emitters, sp, pt.mis, pt.lightSamples, rng, rays);
-            c.now.radiance = (born.strata.radiance[i] - born.direct[i] + c.now.direct).max(0.0f);
+            c.now.radiance = reshadedRadiance(born.strata.radiance[i], born.direct[i], c.now.direct);
             ++u.reshaded;
         }
         total += luminance(c.now.radiance);

@@ -26,6 +26,10 @@ struct StratumChange {
     bool retraced = false; ///< traced again (its indirect light is new), else re-shaded
 };
 
+/// A re-shaded stratum's radiance (docs/algorithms.md §1.9): its radiance L with its hit's direct light D replaced by
+/// D' (the same light samples at a later frame), at least 0.
+inline Color3f reshadedRadiance(const Color3f &L, const Color3f &D, const Color3f &now) { return (L - D + now).max(0.0f); }
+
 /// A followed gather brought from frame s to frame t: the strata that changed (the others are as at s).
 struct UpdatedGather {
     std::vector<StratumChange> changes; ///< in stratum order

@@ -1,6 +1,7 @@
 #include "radiance/temporal/journal.h"
 
 #include "core/util/binary_io.h"
+#include "radiance/temporal/gather_update.h"
 #include "radiance/temporal/record_store.h"
 
 #include <cmath>
@@ -16,8 +17,10 @@ enum class TraceKind : uint8_t {
     Changes = 2  ///< the strata that differ from its predecessor's trace, field by field (an update's successor)
 };
 
-/// Which fields of a stratum differ from the predecessor's: bits of a changed stratum's mask.
-enum : uint8_t { kRadiance = 1, kDistance = 2, kHit = 4, kDirect = 8, kDirectTraced = 16 };
+/// Which fields of a stratum differ from the predecessor's: bits of a changed stratum's mask. kReshaded: its direct
+/// light alone is written, its radiance being the re-shade of docs/algorithms.md §1.9 (recomputed on reading, the same
+/// arithmetic, so bit for bit).
+enum : uint8_t { kRadiance = 1, kDistance = 2, kHit = 4, kDirect = 8, kDirectTraced = 16, kReshaded = 32 };
 
 bool sameHit(const Hit &a, const Hit &b) {
     return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim;
@@ -35,7 +38,9 @@ void writeChanges(BinaryWriter &w, const GatherTrace &a, const GatherTrace &b) {
         const uint8_t mask = uint8_t((a.strata.radiance[i] != b.strata.radiance[i]).any() ? kRadiance : 0) |
                              uint8_t(a.strata.distance[i] != b.strata.distance[i] ? kDistance : 0) | uint8_t(sameHit(a.hits[i], b.hits[i]) ? 0 : kHit) |
                              uint8_t((a.direct[i] != b.direct[i]).any() ? kDirect : 0) | uint8_t((a.directTraced[i] != b.directTraced[i]).any() ? kDirectTraced : 0);
-        if (mask) changed.emplace_back(uint32_t(i), mask);
+        const bool reshaded = mask == (kRadiance | kDirect) &&
+                              (reshadedRadiance(a.strata.radiance[i], a.direct[i], b.direct[i]) == b.strata.radiance[i]).all();
+        if (mask) changed.emplace_back(uint32_t(i), reshaded ? kReshaded : mask);
     }
     w.put(uint64_t(changed.size()));
     for (const auto &[i, mask] : changed) {
@@ -53,6 +58,7 @@ void writeChanges(BinaryWriter &w, const GatherTrace &a, const GatherTrace &b) {
         }
         if (mask & kDirect) w.putFixed(b.direct[i]);
         if (mask & kDirectTraced) w.putFixed(b.directTraced[i]);
+        if (mask & kReshaded) w.putFixed(b.direct[i]);
     }
 }
 
@@ -75,6 +81,12 @@ void readChanges(BinaryReader &in, GatherTrace &g, size_t objects) {
         }
         if (mask & kDirect) in.getFixed(g.direct[i]);
         if (mask & kDirectTraced) in.getFixed(g.directTraced[i]);
+        if (mask & kReshaded) {
+            Color3f now;
+            in.getFixed(now);
+            g.strata.radiance[i] = reshadedRadiance(g.strata.radiance[i], g.direct[i], now);
+            g.direct[i] = now;
+        }
     }
 }
 

@@ -154,13 +154,12 @@ template <class R> double followFloor(const std::vector<Persistent<R>> &records,
 
 /// docs/algorithms.md §1.9: a followed life holds at frame t while its update's change c from its birth value (the
 /// temporal weight of §1.2 on the change measured instead of predicted), and the staleness of the indirect light its
-/// kept hits reflect, stay within a^t, and will at t + 1 at the rate they grew since birth; the next update comes when
-/// that rate would take them half way to a^t.
+/// kept hits reflect, stay within a^t; the next update comes when the rate they grew at since birth would take them
+/// half way to a^t (at the next frame at the latest).
 template <class R> bool keepsFollowing(Persistent<R> &p, const Followed<R> &u, const StepContext &c, double floor) {
     const double a = c.job.temporal.accuracy, d = std::max(change(p.born, u.value, c.job.temporal.tau, floor), u.gather.staleness);
     if (!(d <= a)) return false; // NaN too
     const double rate = d / double(c.frame - p.t0);
-    if (d + rate > a) return false;
     p.checkAt = c.frame + (rate > 0.0 ? std::max(1, int(std::min(0.5 * (a - d) / rate, 1e6))) : 1);
     return true;
 }

@@ -1,4 +1,4 @@
-"""Measures tools/farm on this machine and projects it past it (README "Rendering on a cluster").
+"""Measures tools/farm on this machine and projects it past it (docs/cluster.md).
 
   .venv/bin/python tools/farm_bench.py [--frames 8] [--spp 2] [--sizes 256,512] [--out out/farm-bench]
 
@@ -13,7 +13,7 @@ and fits the model
   per task              c                    (trc start, BRDF tables, records file read, transfer of the frames)
   records file          b * pixels * frames  bytes, sent to every machine at a stated bandwidth
 to project a 300-frame 1920x1080 sequence on 1, 10 and 100 machines of 2 single-threaded workers. Writes
-OUT/bench.json and prints the README's tables. The figures are one run on a shared machine: noisy.
+OUT/bench.json and prints the tables of docs/cluster.md. The figures are one run on a shared machine: noisy.
 """
 
 import argparse

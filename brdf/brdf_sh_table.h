@@ -63,7 +63,7 @@ BrdfShLobe projectBrdfLobe(const Bsdf &bsdf, int order, double thetaO, const Brd
 
 /// Builds the table of `bsdf` for `order` bands (1 <= order <= 41), once per material at scene load.
 /// Cost: about thetaOCount x (thetaICount phiICount) BRDF evaluations plus as many Fourier sums of
-/// `order` terms; measured 0.5-1.5 s per material at order 30 on the 2-core development machine (see README).
+/// `order` terms; measured 0.5-1.5 s per material at order 30 on the 2-core development machine (docs/sh.md).
 /// Default thetaOCount = 8 order + 8. Table error (tested against brute-force quadrature, Phong e <= 100,
 /// GGX alpha >= 0.1, theta_o <= 89.5 deg, orders <= 30): relative L2 error of the n^2 coefficients <= 2e-5
 /// (measured <= 6e-6), below the band-limit error of every lobe whose band-limit error exceeds float precision.

@@ -312,9 +312,13 @@ int renderCommand(const std::vector<std::string> &argv) {
         auto saveCheckpoint = [&](int nextFrame, TemporalState *ts, bool recordsChanged) {
             const Timer t0;
             if (ts && recordsChanged) {
-                BinaryWriter w;
+                // The entry goes to the journal 4 MB at a time (a frame of followed records' traces can hold hundreds);
+                // the checkpoint vouches for it once it is whole.
+                uint64_t length = checkpoint.recordsLength;
+                BinaryWriter w([&](const std::string &bytes) { length = journal->append(bytes); }, size_t(4) << 20);
                 writeTemporalJournal(*ts, ts->recordsNext - 1, w);
-                checkpoint.recordsLength = journal->append(w.bytes());
+                w.flush();
+                checkpoint.recordsLength = length;
             }
             checkpoint.nextFrame = nextFrame;
             checkpoint.recordsNext = ts ? ts->recordsNext : nextFrame;

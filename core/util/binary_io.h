@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -23,14 +24,21 @@ namespace trc {
 
 class BinaryWriter {
 public:
+    BinaryWriter() = default;
+    /// A writer that hands its bytes to `sink` whenever they reach `chunk` (and at flush()), so that a long output
+    /// is never held whole in memory.
+    BinaryWriter(std::function<void(const std::string &)> sink, size_t chunk) : sink_(std::move(sink)), chunk_(chunk) {}
+
     /// Integers, floats and enums, byte for byte (the formats are read back on the same platform family).
     template <class T> void put(T v) {
         static_assert(std::is_arithmetic<T>::value || std::is_enum<T>::value, "put() takes scalars");
         bytes_.append(reinterpret_cast<const char *>(&v), sizeof v);
+        spill();
     }
     void put(const std::string &s) {
         put(uint64_t(s.size()));
         bytes_.append(s);
+        spill();
     }
     /// A fixed-size Eigen vector, matrix or array, coefficient by coefficient.
     template <class Derived> void putFixed(const Eigen::DenseBase<Derived> &m) {
@@ -41,11 +49,23 @@ public:
         static_assert(std::is_arithmetic<T>::value, "putVector() takes scalars");
         put(uint64_t(v.size()));
         bytes_.append(reinterpret_cast<const char *>(v.data()), v.size() * sizeof(T));
+        spill();
     }
+    /// The bytes not yet handed to the sink (all of them, without one).
     const std::string &bytes() const { return bytes_; }
+    /// Hands the rest to the sink.
+    void flush() {
+        if (sink_ && !bytes_.empty()) sink_(bytes_);
+        bytes_.clear();
+    }
 
 private:
+    void spill() {
+        if (sink_ && bytes_.size() >= chunk_) flush();
+    }
     std::string bytes_;
+    std::function<void(const std::string &)> sink_;
+    size_t chunk_ = 0;
 };
 
 class BinaryReader {

@@ -238,7 +238,10 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
         }
         if (!p.endsAt(c.frame)) {
             // docs/algorithms.md §1.9: a followed life holds while its update stays within a^t of its birth value.
-            if (keepsFollowing(p, *updates[k], c, floor)) continue;
+            if (keepsFollowing(p, *updates[k], c, floor)) {
+                updates[k].reset(); // its life goes on: the update is not kept
+                continue;
+            }
             p.n = c.frame - p.t0;
             ++stats.followEnded;
         }

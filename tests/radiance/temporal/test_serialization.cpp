@@ -6,6 +6,8 @@
 #include "core/util/binary_io.h"
 #include "core/util/error.h"
 #include "radiance/temporal/record_store.h"
+#include "radiance/temporal/gather_update.h"
+#include "radiance/temporal/journal.h"
 
 #include <catch2/catch.hpp>
 
@@ -163,6 +165,8 @@ template <class R> Persistent<R> sample(Values &v, const Persistent<R> *) {
     p.view.touched = v.next<uint64_t>();
     p.end = sample(v, (const R *)nullptr);
     p.narrowed = {{p.t0 + 1, v.next<float>(), v.next<float>()}, {p.t0 + 3, v.next<float>(), v.next<float>()}};
+    p.followed = true;
+    p.checkAt = v.next<int>();
     return p;
 }
 template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b) {
@@ -190,6 +194,46 @@ template <class R> void checkSame(const Persistent<R> &a, const Persistent<R> &b
         CHECK(a.narrowed[i].radius == b.narrowed[i].radius);
         CHECK(a.narrowed[i].unclampedRadius == b.narrowed[i].unclampedRadius);
     }
+    CHECK(a.followed == b.followed);
+    CHECK(a.checkAt == b.checkAt);
+}
+
+/// A gather trace of 3 x 4 strata with every field set (hits on object 1, one miss).
+GatherTrace sampleTrace(Values &v) {
+    GatherTrace g;
+    g.strata = HemisphereStrata(3, 4, StrataKind::UniformSolidAngle);
+    const size_t n = g.strata.dirs.size();
+    g.hits.resize(n);
+    g.direct.resize(n);
+    g.directTraced.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        g.strata.dirs[i] = v.fixed<Vector3f>();
+        g.strata.radiance[i] = v.fixed<Color3f>() * 10.0f;
+        g.strata.distance[i] = v.next<float>();
+        g.hits[i] = Hit{v.next<float>(), v.fixed<Point3f>(), v.fixed<Normal3f>(), v.fixed<Normal3f>(), 1, v.next<uint32_t>()};
+        g.direct[i] = v.fixed<Color3f>();
+        g.directTraced[i] = v.fixed<Color3f>();
+    }
+    g.hits[n - 1] = Hit{std::numeric_limits<float>::infinity()};
+    g.key = v.next<uint64_t>();
+    return g;
+}
+void checkSame(const GatherTrace &a, const GatherTrace &b) {
+    REQUIRE(a.hits.size() == b.hits.size());
+    CHECK(a.strata.M == b.strata.M);
+    CHECK(a.strata.N == b.strata.N);
+    CHECK(a.strata.kind == b.strata.kind);
+    CHECK(a.strata.dirs == b.strata.dirs);
+    CHECK(a.key == b.key);
+    size_t differing = 0;
+    for (size_t i = 0; i < a.hits.size(); ++i) {
+        const Hit &x = a.hits[i], &y = b.hits[i];
+        const bool hitSame = (x.t == y.t || (std::isnan(x.t) && std::isnan(y.t))) && x.p == y.p && x.ng == y.ng && x.ns == y.ns && x.object == y.object &&
+                             x.prim == y.prim;
+        differing += !hitSame || (a.strata.radiance[i] != b.strata.radiance[i]).any() || a.strata.distance[i] != b.strata.distance[i] ||
+                     (a.direct[i] != b.direct[i]).any() || (a.directTraced[i] != b.directTraced[i]).any();
+    }
+    CHECK(differing == 0);
 }
 
 ShRotationCounters sample(Values &v, const ShRotationCounters *) { return {v.next<uint64_t>(), v.next<double>()}; }
@@ -263,6 +307,12 @@ TemporalFrameStats sample(Values &v, const TemporalFrameStats *) {
     s.alive = v.next<uint64_t>();
     s.expired = v.next<uint64_t>();
     s.changeEnded = v.next<uint64_t>();
+    s.followEnded = v.next<uint64_t>();
+    s.updated = v.next<uint64_t>();
+    s.strataRetraced = v.next<uint64_t>();
+    s.strataReshaded = v.next<uint64_t>();
+    s.secondsFollow = v.next<double>();
+    s.embreeSecondsFollow = v.next<double>();
     s.lifespanHistogram = {v.next<uint64_t>(), v.next<uint64_t>(), v.next<uint64_t>()};
     s.neverExpire = v.next<uint64_t>();
     s.secondsEstimate = v.next<double>();
@@ -278,6 +328,12 @@ void checkSame(const TemporalFrameStats &a, const TemporalFrameStats &b) {
     CHECK(a.alive == b.alive);
     CHECK(a.expired == b.expired);
     CHECK(a.changeEnded == b.changeEnded);
+    CHECK(a.followEnded == b.followEnded);
+    CHECK(a.updated == b.updated);
+    CHECK(a.strataRetraced == b.strataRetraced);
+    CHECK(a.strataReshaded == b.strataReshaded);
+    CHECK(a.secondsFollow == b.secondsFollow);
+    CHECK(a.embreeSecondsFollow == b.embreeSecondsFollow);
     CHECK(a.lifespanHistogram == b.lifespanHistogram);
     CHECK(a.neverExpire == b.neverExpire);
     CHECK(a.secondsEstimate == b.secondsEstimate);
@@ -360,6 +416,59 @@ TEST_CASE("serialization: records, their placement and chains round-trip field b
     noEstimate.n = kNever;
     noEstimate.successor = -1;
     checkRoundTrip(noEstimate);
+}
+
+TEST_CASE("serialization: followed records' traces round-trip through the records journal, whole and as changes from their predecessor's",
+          "[serialization][follow]") {
+    // docs/algorithms.md §1.9: record 0 is gathered (its trace whole), record 1 is its update's successor: one stratum
+    // traced again (every field new), one re-shaded (radiance L - D + D', written as D' alone), the rest as record 0's.
+    Values v;
+    TemporalState state;
+    state.sequence = std::make_shared<TemporalSequence>();
+    Store<RadianceRecord> &store = state.sequence->radiance;
+    Persistent<RadianceRecord> p0 = sample(v, (const Persistent<RadianceRecord> *)nullptr);
+    p0.moves = false;
+    p0.t0 = 2;
+    p0.n = 3;
+    p0.successor = 1;
+    p0.narrowed.clear();
+    p0.trace = sampleTrace(v);
+    Persistent<RadianceRecord> p1 = p0;
+    p1.t0 = 5;
+    p1.n = kNever;
+    p1.successor = -1;
+    p1.end.reset();
+    GatherTrace &g = p1.trace;
+    g.strata.radiance[2] = v.fixed<Color3f>();
+    g.strata.distance[2] = v.next<float>();
+    g.hits[2].p = v.fixed<Point3f>();
+    g.direct[2] = g.directTraced[2] = v.fixed<Color3f>();
+    const Color3f now = v.fixed<Color3f>();
+    g.strata.radiance[5] = reshadedRadiance(p0.trace.strata.radiance[5], p0.trace.direct[5], now);
+    g.direct[5] = now;
+    store.records = {p0, p1};
+    BinaryWriter whole, chunked;
+    writeTemporalJournal(state, 5, whole);
+    state.journaled = {};
+    std::string parts;
+    size_t chunks = 0;
+    BinaryWriter sink([&](const std::string &b) { parts += b, ++chunks; }, 64);
+    writeTemporalJournal(state, 5, sink);
+    sink.flush();
+    CHECK(parts == whole.bytes()); // a journal entry handed out 64 bytes at a time is the same entry
+    CHECK(chunks > 1);
+    // The successor's trace is written as its two changed strata, not whole: the entry is shorter than two whole traces.
+    BinaryWriter traces;
+    p0.trace.write(traces);
+    CHECK(whole.bytes().size() < bytesOf(p0).size() * 2 + traces.bytes().size() + 200);
+    TemporalState back;
+    BinaryReader in(whole.bytes(), "journal");
+    readTemporalJournal(in, kObjects, back);
+    REQUIRE(back.sequence->radiance.records.size() == 2);
+    // Replaying drops the traces no frame after the entry's needs: record 0's life ended at 5, record 1's goes on.
+    CHECK(back.sequence->radiance.records[0].trace.hits.empty());
+    checkSame(back.sequence->radiance.records[1].trace, p1.trace);
+    checkSame(back.sequence->radiance.records[1], p1);
 }
 
 TEST_CASE("serialization: reads refuse what would crash a resumed render", "[serialization]") {

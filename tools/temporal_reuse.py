@@ -83,6 +83,11 @@ def diff(a, test, ref):
     return [f["relmse"] for f in d["frames"]], d["flicker"]
 
 
+def ratio(x, y):
+    """x / y as a table cell; where y is 0 (no flicker at all, a still sequence), the value itself."""
+    return f"{x / y:.2f}x" if y > 0 else f"{x:.2g} (off: 0)"
+
+
 def machine():
     try:
         for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
@@ -148,11 +153,11 @@ def main():
                 continue
             label, stats, cpu, rel, flicker = rows[key]
             mean, mean_off = sum(rel) / len(rel), sum(off[3]) / len(off[3])
-            worst = max(x / y if y > 0 else float("inf") for x, y in zip(rel, off[3]))
+            worst = max(x / y if y > 0 else float("inf") for x, y in zip(rel, off[3]))  # relMSE has the reference's noise: > 0
             created = sum(f.get("records_created", 0) for f in stats["frames"])
             updated = sum(f.get("records_updated", 0) for f in stats["frames"])
             lines.append(f"| {name} | {label} | {cpu:.1f} | {cpu / off[2]:.2f}x | {mean:.5f} | {mean / mean_off:.2f}x | {worst:.2f}x | "
-                         f"{flicker / off[4]:.2f}x | {stats['peak_rss_mb']:.0f} | {created} | {updated} |")
+                         f"{ratio(flicker, off[4])} | {stats['peak_rss_mb']:.0f} | {created} | {updated} |")
     write_table(a.out, lines)
     return 0
 

@@ -27,6 +27,27 @@ RecordPlacement RecordPlacement::read(BinaryReader &in, size_t objects) {
     return at;
 }
 
+void writeHit(BinaryWriter &w, const Hit &h) {
+    w.put(h.t);
+    w.putFixed(h.p);
+    w.putFixed(h.ng);
+    w.putFixed(h.ns);
+    w.put(h.object);
+    w.put(h.prim);
+}
+
+Hit readHit(BinaryReader &in, size_t objects) {
+    Hit h;
+    in.get(h.t);
+    in.getFixed(h.p);
+    in.getFixed(h.ng);
+    in.getFixed(h.ns);
+    in.get(h.object);
+    in.get(h.prim);
+    if (std::isfinite(h.t) && h.object >= objects) in.fail("a gather hit on object " + std::to_string(h.object) + " of a scene with " + std::to_string(objects));
+    return h;
+}
+
 void GatherTrace::write(BinaryWriter &w) const {
     w.put(int32_t(strata.M));
     w.put(int32_t(strata.N));
@@ -35,12 +56,7 @@ void GatherTrace::write(BinaryWriter &w) const {
         w.putFixed(strata.dirs[i]);
         w.putFixed(strata.radiance[i]);
         w.put(strata.distance[i]);
-        w.put(hits[i].t);
-        w.putFixed(hits[i].p);
-        w.putFixed(hits[i].ng);
-        w.putFixed(hits[i].ns);
-        w.put(hits[i].object);
-        w.put(hits[i].prim);
+        writeHit(w, hits[i]);
         w.putFixed(direct[i]);
         w.putFixed(directTraced[i]);
     }
@@ -63,14 +79,7 @@ GatherTrace GatherTrace::read(BinaryReader &in, size_t objects) {
         in.getFixed(g.strata.dirs[i]);
         in.getFixed(g.strata.radiance[i]);
         in.get(g.strata.distance[i]);
-        Hit &h = g.hits[i];
-        in.get(h.t);
-        in.getFixed(h.p);
-        in.getFixed(h.ng);
-        in.getFixed(h.ns);
-        in.get(h.object);
-        in.get(h.prim);
-        if (std::isfinite(h.t) && h.object >= objects) in.fail("a gather hit on object " + std::to_string(h.object) + " of a scene with " + std::to_string(objects));
+        g.hits[i] = readHit(in, objects);
         in.getFixed(g.direct[i]);
         in.getFixed(g.directTraced[i]);
     }

@@ -63,6 +63,11 @@ struct GatherTrace {
     static GatherTrace read(BinaryReader &in, size_t objects);
 };
 
+/// A gather hit in checkpoints (core/util/binary_io.h): t, p, ng, ns, object, prim; read refuses a hit on an object
+/// not below `objects`.
+void writeHit(BinaryWriter &w, const Hit &h);
+Hit readHit(BinaryReader &in, size_t objects);
+
 /// The random streams of stratum i of a gather with key `key`: the path from its hit (StratumStream::Path) and that
 /// hit's light samples (StratumStream::Direct). A stratum traced again, or its hit re-shaded, at a later frame draws
 /// the same numbers as the gather did (docs/algorithms.md §1.9).

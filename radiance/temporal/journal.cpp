@@ -4,8 +4,6 @@
 #include "radiance/temporal/gather_update.h"
 #include "radiance/temporal/record_store.h"
 
-#include <cmath>
-
 namespace trc {
 
 namespace {
@@ -48,14 +46,7 @@ void writeChanges(BinaryWriter &w, const GatherTrace &a, const GatherTrace &b) {
         w.put(mask);
         if (mask & kRadiance) w.putFixed(b.strata.radiance[i]);
         if (mask & kDistance) w.put(b.strata.distance[i]);
-        if (mask & kHit) {
-            w.put(b.hits[i].t);
-            w.putFixed(b.hits[i].p);
-            w.putFixed(b.hits[i].ng);
-            w.putFixed(b.hits[i].ns);
-            w.put(b.hits[i].object);
-            w.put(b.hits[i].prim);
-        }
+        if (mask & kHit) writeHit(w, b.hits[i]);
         if (mask & kDirect) w.putFixed(b.direct[i]);
         if (mask & kDirectTraced) w.putFixed(b.directTraced[i]);
         if (mask & kReshaded) w.putFixed(b.direct[i]);
@@ -69,16 +60,7 @@ void readChanges(BinaryReader &in, GatherTrace &g, size_t objects) {
         if (i >= g.hits.size()) in.fail("a change of stratum " + std::to_string(i) + " of " + std::to_string(g.hits.size()));
         if (mask & kRadiance) in.getFixed(g.strata.radiance[i]);
         if (mask & kDistance) in.get(g.strata.distance[i]);
-        if (mask & kHit) {
-            Hit &h = g.hits[i];
-            in.get(h.t);
-            in.getFixed(h.p);
-            in.getFixed(h.ng);
-            in.getFixed(h.ns);
-            in.get(h.object);
-            in.get(h.prim);
-            if (std::isfinite(h.t) && h.object >= objects) in.fail("a gather hit on object " + std::to_string(h.object));
-        }
+        if (mask & kHit) g.hits[i] = readHit(in, objects);
         if (mask & kDirect) in.getFixed(g.direct[i]);
         if (mask & kDirectTraced) in.getFixed(g.directTraced[i]);
         if (mask & kReshaded) {

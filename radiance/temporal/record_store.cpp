@@ -138,12 +138,12 @@ template <class R> R updatedRecord(const StepContext &c, const Persistent<R> &p,
     return r;
 }
 
-/// The dark floor of the follow test (docs/algorithms.md §1.3, §1.9): 1e-3 x the mean magnitude of the born values
-/// of the records `due`, at least 1e-12.
-template <class R> double followFloor(const std::vector<Persistent<R>> &records, const std::vector<size_t> &due, TauKind tau) {
+/// The dark floor of docs/algorithms.md §1.3 over the born values of the records `which`: 1e-3 x their mean magnitude,
+/// at least 1e-12; records of non-finite magnitude are left out (one NaN or Inf would poison every change it divides).
+template <class R> double darkFloor(const std::vector<Persistent<R>> &records, const std::vector<size_t> &which, TauKind tau) {
     double total = 0.0;
     size_t count = 0;
-    for (size_t i : due) {
+    for (size_t i : which) {
         const double m = magnitude(records[i].born, tau);
         if (!std::isfinite(m)) continue;
         total += m;
@@ -220,7 +220,7 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
         const Persistent<R> &p = records[i];
         if (p.endsAt(c.frame) || (p.followed && p.aliveAt(c.frame) && p.t0 < c.frame && c.frame >= p.checkAt)) due.push_back(i);
     }
-    const double floor = followFloor(records, due, c.job.temporal.tau);
+    const double floor = darkFloor(records, due, c.job.temporal.tau); // §1.9: over the records whose change is measured here
     std::vector<std::optional<Followed<R>>> updates(due.size());
     std::vector<RayCounters> rays(due.size());
     tbb::parallel_for(size_t(0), due.size(), [&](size_t k) {
@@ -272,9 +272,8 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
     });
     for (size_t k = 0; k < due.size(); ++k) {
         stats.cache.recordRays += rays[k];
+        if (!seen[k]) continue; // a life that goes on, or one whose point is no longer seen
         Persistent<R> &old = records[due[k]];
-        if (!old.endsAt(c.frame)) continue;
-        if (!seen[k]) continue;
         if (!finiteValue(fresh[k].born)) { // rejected where it is made: the old record's life ends without a successor
             ++stats.cache.rejectedRecords;
             continue;
@@ -383,18 +382,12 @@ template <class R> void Store<R>::detect(const StepContext &c, TemporalFrameStat
 }
 
 template <class R> double lifespanFloor(const std::vector<Persistent<R>> &records, int t, TauKind tau) {
-    double total = 0.0;
-    size_t count = 0;
-    for (const Persistent<R> &p : records) {
-        if (p.t0 != t) continue;
-        const double m = magnitude(p.born, tau);
-        if (!std::isfinite(m)) continue; // one NaN or Inf record would poison every lifespan of the frame
-        total += m;
-        ++count;
-    }
     // docs/algorithms.md §1.3: f = max(1e-3 x the mean over the records born at t, 1e-12) keeps dark records finite;
     // born at t, not alive at t: their values are the ones measured at t (carried records hold older light).
-    return std::max(1e-3 * total / double(std::max<size_t>(1, count)), 1e-12);
+    std::vector<size_t> born;
+    for (size_t i = 0; i < records.size(); ++i)
+        if (records[i].t0 == t) born.push_back(i);
+    return darkFloor(records, born, tau);
 }
 
 template <class R> void Store<R>::estimate(const StepContext &c, const StepContext *next, TemporalFrameStats &stats) {

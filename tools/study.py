@@ -629,11 +629,12 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
         row["peak_rss_mb"] = stats.get("peak_rss_mb")
         row["records"] = sum(f.get("records_created", 0) for f in stats["frames"])
         if run.mode != "pt":
+            t = stats.get("temporal", {})
+            # --max-lifespan auto as the run resolved it (stats.json's temporal block)
             row.update(accuracy=s.get("accuracy"), temporal_accuracy=round(s["temporal_accuracy"], 6),
-                       max_lifespan=s.get("max_lifespan"), hemisphere=s.get("hemisphere"), light_samples=s.get("light_samples"))
+                       max_lifespan=t.get("max_lifespan", s.get("max_lifespan")), hemisphere=s.get("hemisphere"), light_samples=s.get("light_samples"))
             if run.mode == "radiance":
                 row.update(sh_order=s.get("sh_order"), sh_order_policy=s.get("sh_order_policy"), temporal_tau=s.get("temporal_tau"))
-            t = stats.get("temporal", {})
             row["temporal_resolved"] = t.get("mode", run.temporal) + (" (never expire)" if t.get("never_expire") else "")
             row["records_alive_mean"] = float(np.mean([f.get("records_alive", 0) for f in stats["frames"]]))
     row["process_seconds"] = time.perf_counter() - start

@@ -2,6 +2,7 @@
 #include "brdf/material_table.h"
 #include "apps/render/checkpoint.h"
 #include "apps/render/render_settings.h"
+#include "apps/render/render_options.h"
 
 #include "core/render/accel.h"
 #include "core/util/atomic_file.h"
@@ -82,6 +83,8 @@ static nlohmann::json temporalFrameJson(const TemporalFrameStats &ts) {
     j["records_never_expiring"] = ts.neverExpire;
     j["seconds_estimate"] = ts.secondsEstimate;
     j["seconds_change_detection"] = ts.secondsChangeDetection;
+    j["records_held"] = {{"irradiance", ts.heldIrradiance.records}, {"radiance", ts.heldRadiance.records}};
+    j["record_bytes_held"] = {{"irradiance", ts.heldIrradiance.bytes}, {"radiance", ts.heldRadiance.bytes}};
     return j;
 }
 
@@ -296,7 +299,7 @@ int renderCommand(const std::vector<std::string> &argv) {
                                 {"effects", effects.toJson()},
                                 {"seconds_shading_plan", planSeconds},
                                 {"frames", nlohmann::json::array()}};
-        if (cached) stats["temporal"] = {{"mode", temporalModeNames().name(temporal.mode)}, {"never_expire", temporal.neverExpire}, {"why", temporal.why}};
+        if (cached) stats["temporal"] = {{"mode", temporalModeNames().name(temporal.mode)}, {"never_expire", temporal.neverExpire}, {"max_lifespan", maxLifespanJson(maxLifespanFor(job.temporal, temporal.mode))}, {"why", temporal.why}};
         const int resumeAt = saved ? std::max(job.firstFrame, saved->nextFrame) : job.firstFrame;
         if (saved) {
             stats = nlohmann::json::parse(saved->stats, nullptr, false);
@@ -348,7 +351,7 @@ int renderCommand(const std::vector<std::string> &argv) {
             TemporalJob tj = temporalJob(job, temporal, effects, seqFirst, seqLast);
             tj.shadeLast = job.lastFrame;
             auto sink = [&](int f, const FrameResult &result, const TemporalFrameStats &ts, const std::vector<RecordLife> &lives) {
-                const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, std::min(job.temporal.maxLifespan, count));
+                const Image debug = job.debugRecords.empty() ? Image() : drawLifespans(result.image, frameCamera(scene, f, job.render), lives, std::min(tj.maxLifespan(), count));
                 writeFrame(f, result, ts.secondsFrame, temporalFrameJson(ts), &debug);
             };
             renderTemporalSequence(accel, plan, tj, sink, &state,

@@ -62,12 +62,21 @@ template <class Field> OptionValue countOrAuto(Field field) {
 }
 
 /// A lifespan cap in frames (1..100000), or inf: kNever, no cap (printed "inf").
+} // namespace
+
+nlohmann::json maxLifespanJson(int maxLifespan) {
+    if (maxLifespan == kNever) return "inf";
+    if (maxLifespan == kAutoLifespan) return "auto";
+    return maxLifespan;
+}
+
+namespace {
+
 template <class Field> OptionValue lifespanCap(Field field) {
-    return {[=](const OptionText &t, const Scene &, RenderJob &j) { field(j) = t.text == "inf" ? kNever : parseInt(t.text, t.where, 1, 100000); },
-            [=](const RenderJob &j) -> nlohmann::json {
-                if (field(j) == kNever) return "inf";
-                return field(j);
-            }};
+    return {[=](const OptionText &t, const Scene &, RenderJob &j) {
+                field(j) = t.text == "inf" ? kNever : t.text == "auto" ? kAutoLifespan : parseInt(t.text, t.where, 1, 100000);
+            },
+            [=](const RenderJob &j) -> nlohmann::json { return maxLifespanJson(field(j)); }};
 }
 
 template <class Field> OptionValue unsigned64(Field field) {
@@ -174,8 +183,9 @@ std::vector<RenderOption> makeRenderOptions() {
          "temporal", kResult, choice(temporalModeNames(), [](auto &j) -> auto & { return j.temporal.mode; })},
         {"temporal-accuracy", "A", "temporal: a^t, the largest relative change of light a record may see in its life", kScene, "temporal_accuracy", kResult,
          positive([](auto &j) -> auto & { return j.temporal.accuracy; })},
-        {"max-lifespan", "N|inf", "temporal: delta_t_max, the longest life of a record in frames, or inf: no cap (change detection ends lives)", kScene,
-         "max_lifespan", kResult, lifespanCap([](auto &j) -> auto & { return j.temporal.maxLifespan; })},
+        {"max-lifespan", "N|inf|auto", "temporal: delta_t_max, the longest life of a record in frames, or inf: no cap (change detection ends lives)", kScene,
+         "max_lifespan", kResult, lifespanCap([](auto &j) -> auto & { return j.temporal.maxLifespan; }),
+         "auto: " + std::to_string(kInterpolatedLifespan) + " in interpolated mode (pass 2 waits for the lives in a frame to end: the cap bounds the frames of records a sequence holds), else inf"},
         {"change-detection", onOffNames().list("|"),
          "temporal: end a record's life at the frame anything that moves can have changed its light (objects entering its view or its hits' shadow "
          "rays, motions that start, stop or jump, lights that appear); the camera never does",

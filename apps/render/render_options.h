@@ -60,6 +60,8 @@ std::optional<OptionText> commandLineText(const ParsedArgs &args, const std::str
 
 /// stats.json's "settings" of the job: every option with a key there, or only those that change the pixels.
 nlohmann::json optionsJson(const RenderJob &job, OptionEffect only);
+/// delta_t_max as the settings write it: frames, "inf" (kNever) or "auto" (kAutoLifespan).
+nlohmann::json maxLifespanJson(int maxLifespan);
 nlohmann::json optionsJson(const RenderJob &job);
 
 } // namespace trc

@@ -22,6 +22,10 @@ void TemporalFrameStats::write(BinaryWriter &w) const {
     w.put(secondsFrame);
     w.put(embreeSecondsEstimate);
     w.put(secondsChangeDetection);
+    for (const Held &h : {heldIrradiance, heldRadiance}) {
+        w.put(h.records);
+        w.put(h.bytes);
+    }
     cache.write(w);
 }
 
@@ -44,6 +48,10 @@ TemporalFrameStats TemporalFrameStats::read(BinaryReader &in) {
     in.get(s.secondsFrame);
     in.get(s.embreeSecondsEstimate);
     in.get(s.secondsChangeDetection);
+    for (Held *h : {&s.heldIrradiance, &s.heldRadiance}) {
+        in.get(h->records);
+        in.get(h->bytes);
+    }
     s.cache = CacheFrameStats::read(in);
     return s;
 }

@@ -33,6 +33,10 @@ struct TemporalFrameStats {
     double secondsFrame = 0.0;    ///< wall time of all the frame's work in both passes (expiry, replacements, placement, estimates, shading)
     double embreeSecondsEstimate = 0.0; ///< thread-seconds inside Embree during them (0 unless RayTiming is on)
     double secondsChangeDetection = 0.0; ///< change detection over the step to the next frame, end values included (pass 1)
+    /// The records a store holds after pass 1 of the frame (alive, and kept for frames not yet shaded) and their bytes.
+    struct Held {
+        uint64_t records = 0, bytes = 0;
+    } heldIrradiance, heldRadiance;
     CacheFrameStats cache;        ///< placement and shading of the frame
 
     /// Checkpoints (core/util/binary_io.h): every field above, in order.
@@ -45,7 +49,7 @@ struct RecordLife {
     Point3f p;
     int lifespan = 0;
     bool radiance = false;
-    uint32_t id = 0;     ///< the record's index among the sequence's records of its kind
+    uint32_t id = 0;     ///< the record's id among the sequence's records of its kind (in the order they were made)
     uint32_t object = 0; ///< the object it sits on
     bool moves = false;  ///< it follows that object's animation
 };

@@ -1,4 +1,4 @@
-// A record chain's link in checkpoints (Persistent<R>, radiance/temporal/record_store.h).
+// A record chain's link (Persistent<R>, radiance/temporal/record_store.h): its checkpoints and the bytes it takes.
 #include "core/util/binary_io.h"
 #include "radiance/temporal/record_store.h"
 
@@ -53,6 +53,22 @@ template <class R> Persistent<R> Persistent<R>::read(BinaryReader &in, size_t ob
     p.followed = in.get<uint8_t>() != 0;
     p.checkAt = in.get<int32_t>();
     return p;
+}
+
+namespace {
+
+template <class T> size_t heap(const std::vector<T> &v) { return v.capacity() * sizeof(T); }
+size_t heap(const IrradianceRecord &) { return 0; }
+size_t heap(const RadianceRecord &r) { return heap(r.lambda) + heap(r.gradS) + heap(r.gradT); }
+template <class R> size_t heap(const std::optional<R> &r) { return r ? heap(*r) : 0; }
+size_t heap(const GatherTrace &g) {
+    return heap(g.strata.dirs) + heap(g.strata.radiance) + heap(g.strata.distance) + heap(g.hits) + heap(g.direct) + heap(g.directTraced);
+}
+
+} // namespace
+
+template <class R> size_t Persistent<R>::bytes() const {
+    return sizeof(Persistent) + heap(born) + heap(estimate) + heap(end) + heap(view.samples) + heap(trace) + heap(narrowed);
 }
 
 template struct Persistent<IrradianceRecord>;

@@ -10,6 +10,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace trc {
@@ -40,6 +41,9 @@ RadianceRecord gatherAt(const RadianceRecord &, const RecordPlacement &at, const
 
 IrradianceCache &cacheOf(FrameCaches &c, const IrradianceRecord *) { return c.irradiance; }
 RadianceCache &cacheOf(FrameCaches &c, const RadianceRecord *) { return c.radiance; }
+
+TemporalFrameStats::Held &heldOf(TemporalFrameStats &s, const IrradianceRecord *) { return s.heldIrradiance; }
+TemporalFrameStats::Held &heldOf(TemporalFrameStats &s, const RadianceRecord *) { return s.heldRadiance; }
 
 /// An object's transform at frame t.
 Similarity pose(const Scene &scene, uint32_t object, int t) { return scene.objects[object].track.eval(float(t)); }
@@ -199,7 +203,7 @@ template <class R> R Store<R>::valueAt(const Scene &scene, const Persistent<R> &
         // docs/algorithms.md §1.8: a life a detected change ended is a piece of its own, from born at t0 to end at t0 + n - 1.
         v = p.n > 1 ? blend(p.born, *p.end, float(t - p.t0) / float(p.n - 1)) : p.born;
     } else if (mode == TemporalMode::Interpolated && p.successor >= 0) {
-        const Persistent<R> &s = records[size_t(p.successor)];
+        const Persistent<R> &s = *find(p.successor);
         const R next = s.moves ? moved(s.born, p.bornPose * s.bornPose.inverse()) : s.born;
         v = blend(p.born, next, float(t - p.t0) / float(p.n));
     }
@@ -279,13 +283,35 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
             continue;
         }
         stats.updated += byUpdate[k];
-        old.successor = int(records.size());
-        records.push_back(std::move(fresh[k]));
+        old.successor = int(made);
+        add(std::move(fresh[k]));
         ++stats.replaced;
         ++stats.created;
     }
     stats.secondsFollow += timer.seconds();
     stats.embreeSecondsFollow += (RayTiming::totals() - embree0).seconds;
+}
+
+template <class R> size_t Store<R>::add(Persistent<R> &&p) {
+    p.id = made++;
+    records.push_back(std::move(p));
+    return records.size() - 1;
+}
+
+template <class R> const Persistent<R> *Store<R>::find(int64_t id) const {
+    const auto it = std::lower_bound(records.begin(), records.end(), id, [](const Persistent<R> &p, int64_t i) { return int64_t(p.id) < i; });
+    return it != records.end() && int64_t(it->id) == id ? &*it : nullptr;
+}
+
+template <class R> int Store<R>::settledBefore(int t) const {
+    int first = t + 1;
+    for (const Persistent<R> &p : records)
+        if (!p.end && !p.endedBefore(t)) first = std::min(first, p.t0); // its successor comes at t + 1 or later
+    return first;
+}
+
+template <class R> void Store<R>::retire(int t) {
+    records.erase(std::remove_if(records.begin(), records.end(), [t](const Persistent<R> &p) { return p.endedBefore(t); }), records.end());
 }
 
 template <class R> void Store<R>::dropTraces(int t) {
@@ -306,6 +332,9 @@ template <class R> void Store<R>::fill(const StepContext &c, FrameCaches &caches
 }
 
 template <class R> void Store<R>::census(int t, TemporalFrameStats &stats) const {
+    TemporalFrameStats::Held &held = heldOf(stats, (const R *)nullptr);
+    held.records = records.size();
+    for (const Persistent<R> &p : records) held.bytes += p.bytes();
     for (const Persistent<R> &p : records) {
         if (!p.aliveAt(t)) continue;
         ++stats.alive;
@@ -332,8 +361,7 @@ void Store<R>::adopt(const StepContext &c, FrameCaches &caches, PlacedRecords &p
         p.followed = follows(c, p);
         p.checkAt = c.frame + 1;
         if (ids.size() <= pr.id) ids.resize(size_t(pr.id) + 1);
-        ids[pr.id] = records.size();
-        records.push_back(std::move(p));
+        ids[pr.id] = add(std::move(p));
         ++stats.created;
     }
     for (size_t id = 0; id < ids.size() && id < cacheRecords.size(); ++id) {
@@ -404,10 +432,10 @@ template <class R> void Store<R>::estimate(const StepContext &c, const StepConte
         }
         if (!next || c.job.neverExpire || p.followed) {
             // A followed record needs no prediction: its updates measure its change at every frame (§1.9).
-            p.n = c.job.neverExpire ? kNever : c.job.temporal.maxLifespan;
+            p.n = c.job.neverExpire ? kNever : c.job.maxLifespan();
         } else {
             const R est = predicted(c, *next, p, born[k], rays[k]);
-            p.n = lifespan(change(p.born, est, c.job.temporal.tau, floor), c.job.temporal.accuracy, c.job.temporal.maxLifespan);
+            p.n = lifespan(change(p.born, est, c.job.temporal.tau, floor), c.job.temporal.accuracy, c.job.maxLifespan());
             // Only extrapolation shades from the estimate; the other modes keep none (a record's worth of memory).
             // A NaN estimate changes by NaN: n = 1, the born value.
             if (c.job.mode == TemporalMode::Extrapolated && finiteValue(est)) p.estimate = est;
@@ -433,7 +461,7 @@ std::vector<RecordLife> TemporalSequence::lives(const Scene &scene, int t) const
     auto add = [&](const auto &store, bool rad) {
         for (size_t i = 0; i < store.records.size(); ++i) {
             const auto &p = store.records[i];
-            if (p.aliveAt(t)) out.push_back({store.positionAt(scene, p, t), p.n == kNever ? 0 : p.n, rad, uint32_t(i), p.at.object, p.moves});
+            if (p.aliveAt(t)) out.push_back({store.positionAt(scene, p, t), p.n == kNever ? 0 : p.n, rad, p.id, p.at.object, p.moves});
         }
     };
     add(irradiance, false);

@@ -12,6 +12,7 @@
 #include "radiance/temporal/sequence.h"
 
 #include <optional>
+#include <utility>
 
 namespace trc {
 
@@ -37,6 +38,7 @@ template <class R> struct Persistent {
         int from = 0;
         float radius = 0.0f, unclampedRadius = 0.0f;
     };
+    uint32_t id = 0;            ///< its number in the store, in the order records are made (Store::add)
     R born;                     ///< as gathered at t0 (world space at t0), with the radii clamping gave it at t0
     RecordPlacement at;         ///< where it was gathered
     uint64_t pixel = 0;         ///< the pixel its first ancestor was placed at: its random stream
@@ -44,7 +46,7 @@ template <class R> struct Persistent {
     Similarity bornPose;        ///< that object's transform at t0
     int t0 = 0, n = kNever;     ///< birth frame and lifespan
     std::optional<R> estimate;  ///< extrapolated: the reprojection estimate of its value at t0 + 1
-    int successor = -1;         ///< its replacement at t0 + n (index in the same store)
+    int successor = -1;         ///< its replacement at t0 + n (its id in the same store)
     RecordView view;            ///< what its gather saw, for change detection (docs/algorithms.md §1.8)
     /// Interpolated, where a detected change ended its life: its value gathered at t0 + n - 1, the last frame before
     /// the change, which its piece of the chain ends at (it does not blend across the change into its successor).
@@ -60,6 +62,8 @@ template <class R> struct Persistent {
     /// (docs/algorithms.md §1.6).
     std::vector<Radii> narrowed;
     bool aliveAt(int t) const { return t >= t0 && (n == kNever || t - t0 < n); }
+    /// Its life is over before frame t: no frame from t on is in it.
+    bool endedBefore(int t) const { return n != kNever && t0 + n <= t; }
     /// Its life ends at frame t: it is replaced there, or dropped.
     bool endsAt(int t) const { return n != kNever && t0 + n == t; }
     /// Its radii in force at frame t >= t0.
@@ -82,17 +86,34 @@ template <class R> struct Persistent {
         else narrowed.push_back({t, radius, unclampedRadius});
     }
 
-    /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above but the trace, in order (the records
+    /// The bytes it takes: the struct and what its vectors hold (capacity).
+    size_t bytes() const;
+
+    /// Checkpoints (core/util/binary_io.h, record_io.cpp): every field above but the id and the trace, in order (the records
     /// journal writes a followed record's trace, radiance/temporal/journal.cpp); read refuses an object not below `objects`, a lifespan below 1 and radii
     /// narrowed at frames not after t0 or not ascending. The successor is the store's to check.
     void write(BinaryWriter &w) const;
     static Persistent read(BinaryReader &in, size_t objects);
 };
 
-/// The records of one kind over the sequence.
+/// The records of one kind over the sequence: those some frame still to be made or shaded needs, in the order they were
+/// made (ascending ids).
 template <class R> class Store {
 public:
     std::vector<Persistent<R>> records;
+    uint32_t made = 0; ///< records made so far: the id of the next
+
+    /// Appends p as the next record made (its id: `made`); returns its index in `records`.
+    size_t add(Persistent<R> &&p);
+    /// The record of the given id, null where it is not held (retired, or not made).
+    const Persistent<R> *find(int64_t id) const;
+    Persistent<R> *find(int64_t id) { return const_cast<Persistent<R> *>(std::as_const(*this).find(id)); }
+    /// Interpolated: the first frame whose records' values pass 1 of frame t has not settled, or t + 1: the birth of the
+    /// earliest record alive at t or later whose end (its successor's value, or its end value) is still to come.
+    int settledBefore(int t) const;
+    /// Drops the records whose lives ended before frame t: once pass 1 has made frame t and every frame before t is
+    /// shaded, no frame needs them (a successor outlives its predecessor, so no kept record refers to a dropped one).
+    void retire(int t);
 
     /// The transform that carries record p from its birth pose to frame t.
     Similarity toFrame(const Scene &scene, const Persistent<R> &p, int t) const;
@@ -111,7 +132,7 @@ public:
     void dropTraces(int t);
     /// Inserts the records alive at frame t into the frame's cache, their index there in ids (cache id -> store index).
     void fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const;
-    /// Counts the records alive at frame t and their lifespans.
+    /// Counts the records alive at frame t and their lifespans, and the records held and their bytes.
     void census(int t, TemporalFrameStats &stats) const;
     /// Adopts the records the frame's placement passes made; records the radii neighbor clamping changed, from
     /// frame t on.
@@ -140,6 +161,16 @@ struct TemporalSequence {
     void dropTraces(int t) {
         irradiance.dropTraces(t);
         radiance.dropTraces(t);
+    }
+    /// Interpolated, after pass 1 of frame t of a sequence ending at `last`: every frame before the one returned can
+    /// be shaded (Store::settledBefore; all of them at the last frame, and where records never expire).
+    int settledBefore(int t, int last, bool neverExpire) const {
+        return t >= last || neverExpire ? last + 1 : std::min(irradiance.settledBefore(t), radiance.settledBefore(t));
+    }
+    /// Both stores' Store::retire.
+    void retire(int t) {
+        irradiance.retire(t);
+        radiance.retire(t);
     }
     /// The records alive at frame t (--debug-records).
     std::vector<RecordLife> lives(const Scene &scene, int t) const;

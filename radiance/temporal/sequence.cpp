@@ -84,10 +84,34 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
     if (job.temporal.detectChanges && !job.neverExpire) sources.emplace(accel.scene(), job.firstFrame, job.lastFrame);
     const int firstRecords = std::max(job.firstFrame, state.recordsNext);
     seq.dropTraces(firstRecords); // a resumed journal holds the traces of every followed record it made
+    // Once pass 1 has made frame t and every frame before u is shaded, no frame needs the lives that ended before
+    // min(t, u): they are dropped, so that a sequence holds the records of the frames in flight, not of all it made.
+    const auto retire = [&] {
+        state.retired = std::min(std::max(job.firstFrame, state.shadeNext), state.recordsNext - 1);
+        seq.retire(state.retired);
+    };
+    // Interpolated pass 2: shades the frames not yet shaded before `before` (those whose records pass 1 has settled).
+    const auto shadeBefore = [&](int before) {
+        for (int t = std::max(job.firstFrame, state.shadeNext); t < before && t <= job.shadeLast; ++t) {
+            TemporalFrameStats stats = state.passOne[size_t(t - job.firstFrame)];
+            const Timer t1;
+            accel.setFrame(float(t));
+            FrameCaches caches(accel.bounds(), job.cache);
+            const Emitters emitters(accel);
+            const Camera camera = frameCamera(accel.scene(), t, job.render);
+            seq.fill(StepContext{accel, emitters, camera, plan, job, t}, caches, job.mode);
+            const FrameResult result = shade(accel, plan, job, t, caches, stats);
+            stats.secondsFrame += t1.seconds();
+            sink(t, result, stats, seq.lives(accel.scene(), t));
+            state.shadeNext = t + 1;
+            save(false);
+        }
+        retire();
+    };
     ProgressReporter records(uint64_t(std::max(0, job.lastFrame - firstRecords + 1)), "records (pass 1 of 2)", job.quiet || !twoPass);
     for (int t = firstRecords; t <= job.lastFrame; ++t) {
         TemporalFrameStats stats;
-        stats.lifespanHistogram.assign(size_t(std::min(job.temporal.maxLifespan, kLifespanBins)), 0);
+        stats.lifespanHistogram.assign(size_t(std::min(job.maxLifespan(), kLifespanBins)), 0);
         accel.setFrame(float(t)); // the caches' octree spans frame t's scene (not the previous frame's)
         const Timer t0;
         FrameCaches caches(accel.bounds(), job.cache);
@@ -98,6 +122,7 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
             state.passOne.push_back(stats);
             records.update(1);
             save(true);
+            shadeBefore(seq.settledBefore(t, job.lastFrame, job.neverExpire));
             continue;
         }
         const Timer t1;
@@ -106,24 +131,11 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
         sink(t, result, stats, seq.lives(accel.scene(), t));
         state.shadeNext = t + 1;
         save(true);
+        retire();
     }
     records.done();
     seq.dropTraces(kNever); // pass 1 is done: no frame updates a record again
-    if (!twoPass) return;
-    for (int t = std::max(job.firstFrame, state.shadeNext); t <= std::min(job.lastFrame, job.shadeLast); ++t) {
-        TemporalFrameStats stats = state.passOne[size_t(t - job.firstFrame)];
-        const Timer t1;
-        accel.setFrame(float(t));
-        FrameCaches caches(accel.bounds(), job.cache);
-        const Emitters emitters(accel);
-        const Camera camera = frameCamera(accel.scene(), t, job.render);
-        seq.fill(StepContext{accel, emitters, camera, plan, job, t}, caches, job.mode);
-        const FrameResult result = shade(accel, plan, job, t, caches, stats);
-        stats.secondsFrame += t1.seconds();
-        sink(t, result, stats, seq.lives(accel.scene(), t));
-        state.shadeNext = t + 1;
-        save(false);
-    }
+    if (twoPass) shadeBefore(job.lastFrame + 1);
 }
 
 } // namespace trc

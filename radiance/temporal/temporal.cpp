@@ -21,6 +21,11 @@ const EnumNames<TauKind> &tauKindNames() {
 
 // docs/algorithms.md §1.1: one frame is a cache of its own, records never expire where no object or light moves, else
 // interpolated.
+int maxLifespanFor(const TemporalSettings &s, TemporalMode m) {
+    if (s.maxLifespan != kAutoLifespan) return s.maxLifespan;
+    return m == TemporalMode::Interpolated ? kInterpolatedLifespan : kNever;
+}
+
 TemporalPlan planTemporal(TemporalMode requested, bool lightingChanges, int frameCount) {
     if (requested != TemporalMode::Auto) return {requested, false, std::string("--temporal ") + temporalModeNames().name(requested)};
     if (frameCount <= 1) return {TemporalMode::Off, false, "auto: a single frame, a cache of its own (nothing to keep for later frames)"};

@@ -14,6 +14,11 @@ namespace trc {
 
 /// The lifespan of a record that never expires, and the --max-lifespan of no cap (inf).
 inline constexpr int kNever = std::numeric_limits<int>::max();
+/// --max-lifespan auto: kInterpolatedLifespan where records are interpolated, else no cap (maxLifespanFor).
+inline constexpr int kAutoLifespan = 0;
+/// delta_t_max of --max-lifespan auto in interpolated mode: pass 2 shades a frame once every life in it has ended, so
+/// the cap bounds how many frames of records a sequence holds (docs/algorithms.md §1.10); 16 by measurement (there).
+inline constexpr int kInterpolatedLifespan = 16;
 
 /// The temporal modes: what each reuses, and the value a record takes over its life (docs/algorithms.md §1.1, 1.4).
 enum class TemporalMode {
@@ -35,9 +40,9 @@ struct TemporalSettings {
     TemporalMode mode = TemporalMode::Auto; ///< --temporal, default auto
     /// --temporal-accuracy a^t: the largest relative change of light a record may see in its life. Default 0.1.
     float accuracy = 0.1f;
-    /// --max-lifespan delta_t_max in frames, or kNever (inf, the default): no cap. Change detection
-    /// (docs/algorithms.md §1.8) ends lives where the one-frame prediction cannot see a change coming.
-    int maxLifespan = kNever;
+    /// --max-lifespan delta_t_max in frames, kNever (inf): no cap, or kAutoLifespan (auto, the default; maxLifespanFor).
+    /// Change detection (docs/algorithms.md §1.8) ends lives where the one-frame prediction cannot see a change coming.
+    int maxLifespan = kAutoLifespan;
     /// --change-detection: end a record's life where anything that moves can have changed its light. Default on.
     bool detectChanges = true;
     /// --temporal-tau for radiance records, default band: the measure that sees light change direction (a reflection
@@ -50,6 +55,10 @@ struct TemporalSettings {
 const EnumNames<TemporalMode> &temporalModeNames();
 /// irradiance, l2, band.
 const EnumNames<TauKind> &tauKindNames();
+
+/// delta_t_max of settings s in a sequence of (resolved) mode m: --max-lifespan, or for auto kInterpolatedLifespan in
+/// interpolated mode and no cap (kNever) in the others.
+int maxLifespanFor(const TemporalSettings &s, TemporalMode m);
 
 /// What a job's records do over its frames, and why (trc info and stats.json say it).
 struct TemporalPlan {

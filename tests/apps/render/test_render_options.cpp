@@ -32,7 +32,7 @@ TEST_CASE("render options: stats.json's settings, the checkpoint key and --help'
                                                     "temporal_tau", "out", "quiet"});
     CHECK(settings["threads"] == 3);
     CHECK(settings["mode"] == "auto");
-    CHECK(settings["max_lifespan"] == "inf");
+    CHECK(settings["max_lifespan"] == "auto"); // resolved per mode: maxLifespanFor
     CHECK(settings["change_detection"] == "on");
     CHECK(settings["mis"] == "on");
     CHECK(settings["noise"] == "static");

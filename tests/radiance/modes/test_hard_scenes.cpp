@@ -65,7 +65,7 @@ std::vector<Scene> hardScenes() {
 
 constexpr TemporalMode kTemporalModes[] = {TemporalMode::Lifespan, TemporalMode::Extrapolated, TemporalMode::Interpolated};
 
-/// Temporal settings with delta_t_max = maxLifespan (kNever: none, the default) and change detection on or off.
+/// Temporal settings with delta_t_max = maxLifespan (kNever: none; the default is kAutoLifespan) and change detection on or off.
 TemporalSettings temporalSettings(int maxLifespan, bool detectChanges = true) {
     TemporalSettings ts;
     ts.maxLifespan = maxLifespan;

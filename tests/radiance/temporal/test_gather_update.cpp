@@ -113,7 +113,7 @@ Store<RadianceRecord> oneFollowed(const Sequence &s, const RecordPlacement &at, 
     p.followed = true;
     p.checkAt = 1;
     p.n = kNever;
-    store.records.push_back(std::move(p));
+    store.add(std::move(p));
     return store;
 }
 

@@ -118,7 +118,7 @@ template <class R> Store<R> chain(const Scene &scene, const LinearPath &l) {
         p.born = recordAt(l, t0, p.bornPose, (const R *)nullptr);
         p.at = RecordPlacement{p.born.p, p.born.n, p.born.n, 1e-3f, 0};
         p.estimate = recordAt(l, t0 + 1, p.bornPose, (const R *)nullptr);
-        store.records.push_back(p);
+        store.add(std::move(p));
     }
     store.records[0].successor = 1;
     return store;
@@ -180,7 +180,7 @@ Store<IrradianceRecord> oneRecordAt(const Point3f &p) {
     r.at = RecordPlacement{p, r.born.n, r.born.n, 1e-3f, 0};
     r.t0 = 0;
     r.n = 1;
-    store.records.push_back(r);
+    store.add(std::move(r));
     return store;
 }
 

@@ -446,7 +446,8 @@ TEST_CASE("serialization: followed records' traces round-trip through the record
     const Color3f now = v.fixed<Color3f>();
     g.strata.radiance[5] = reshadedRadiance(p0.trace.strata.radiance[5], p0.trace.direct[5], now);
     g.direct[5] = now;
-    store.records = {p0, p1};
+    store.add(Persistent<RadianceRecord>(p0));
+    store.add(Persistent<RadianceRecord>(p1));
     BinaryWriter whole, chunked;
     writeTemporalJournal(state, 5, whole);
     state.journaled = {};
@@ -469,6 +470,47 @@ TEST_CASE("serialization: followed records' traces round-trip through the record
     CHECK(back.sequence->radiance.records[0].trace.hits.empty());
     checkSame(back.sequence->radiance.records[1].trace, p1.trace);
     checkSame(back.sequence->radiance.records[1], p1);
+}
+
+TEST_CASE("serialization: a replayed journal drops the records its run had dropped, and keeps every id", "[serialization][memory]") {
+    // docs/algorithms.md §1.10: record 0 lives at frame 0 only, record 1 over frames 0..4; after frame 1 is shaded the
+    // run drops record 0, and frame 1's entry says so. The replay holds records 1 and 2 under their ids, and record 1's
+    // successor (made at frame 5) keeps pointing at an id, not at a position.
+    Values v;
+    TemporalState state;
+    state.sequence = std::make_shared<TemporalSequence>();
+    Store<IrradianceRecord> &store = state.sequence->irradiance;
+    for (int n : {1, 5}) {
+        Persistent<IrradianceRecord> p = sample(v, (const Persistent<IrradianceRecord> *)nullptr);
+        p.moves = false;
+        p.t0 = 0;
+        p.n = n;
+        p.successor = -1;
+        p.narrowed.clear();
+        store.add(std::move(p));
+    }
+    BinaryWriter out;
+    writeTemporalJournal(state, 0, out);
+    state.retired = 1;
+    state.sequence->retire(state.retired);
+    REQUIRE(store.records.size() == 1);
+    Persistent<IrradianceRecord> late = store.records[0];
+    late.t0 = 1;
+    late.n = 2;
+    store.add(std::move(late));
+    writeTemporalJournal(state, 1, out);
+    TemporalState back;
+    BinaryReader in(out.bytes(), "journal");
+    readTemporalJournal(in, kObjects, back);
+    const Store<IrradianceRecord> &replayed = back.sequence->irradiance;
+    REQUIRE(replayed.records.size() == 2);
+    CHECK(replayed.records[0].id == 1);
+    CHECK(replayed.records[1].id == 2);
+    CHECK(replayed.made == 3);
+    CHECK(replayed.find(0) == nullptr);
+    CHECK(replayed.find(2)->t0 == 1);
+    CHECK(back.retired == 1);
+    checkSame(replayed.records[0], store.records[0]);
 }
 
 TEST_CASE("serialization: reads refuse what would crash a resumed render", "[serialization]") {

@@ -2,6 +2,7 @@
 #include "tests/support/cache_render.h"
 #include "brdf/material_table.h"
 #include "radiance/temporal/reprojection.h"
+#include "radiance/temporal/record_store.h"
 #include "radiance/temporal/temporal_record.h"
 #include "tests/support/render_util.h"
 #include "tests/support/test_util.h"
@@ -13,6 +14,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 
 using namespace trc;
 
@@ -212,6 +214,46 @@ TEST_CASE("interpolated pass 2 shades each frame with the radii in force at that
         total += fallbacks(lifespan[f]);
     }
     CHECK(total > 0); // the comparison sees fallbacks at all
+}
+
+TEST_CASE("a sequence holds the records of the frames in flight, not every record it made", "[temporal][memory]") {
+    // After pass 1 of frame t a sequence may hold only the records alive at some frame that is still to shade or
+    // that frame t + 1's ends of lives read: one-pass modes, frames t - 1 and t; interpolated, whose pass 2 waits for
+    // the successors of the lives in flight (at most delta_t_max frames), frames t - delta_t_max..t. Every record made
+    // before would grow the sequence's memory with its length (the store kept them all before).
+    const Scene scene = loadScene(test::sourcePath("scenes/sliding-sphere.json"));
+    const RenderSettings rs = test::smallSettings(32, 32, 1, 1);
+    struct Case {
+        TemporalMode mode;
+        int maxLifespan, window;
+    };
+    for (const Case k : {Case{TemporalMode::Lifespan, kNever, 1}, Case{TemporalMode::Extrapolated, kNever, 1}, Case{TemporalMode::Interpolated, 4, 4}}) {
+        INFO(temporalModeNames().name(k.mode));
+        TemporalSettings ts;
+        ts.maxLifespan = k.maxLifespan;
+        const auto frames = test::renderTemporal(scene, true, 0, 17, rs, k.mode, 2, ts);
+        REQUIRE(frames.size() == 18);
+        uint64_t made = 0;
+        for (size_t t = 0; t < frames.size(); ++t) {
+            made += frames[t].stats.created;
+            // The records alive over the window, by kind and id (ids are per kind).
+            std::set<std::pair<bool, uint32_t>> window;
+            for (size_t f = size_t(std::max(0, int(t) - k.window)); f <= t; ++f)
+                for (const RecordLife &l : frames[f].lives) window.insert({l.radiance, l.id});
+            const uint64_t held = frames[t].stats.heldIrradiance.records + frames[t].stats.heldRadiance.records;
+            INFO("frame " << t << ": held " << held << ", alive over the window " << window.size() << ", made so far " << made);
+            CHECK(held <= window.size());
+            CHECK(frames[t].stats.heldRadiance.bytes >= frames[t].stats.heldRadiance.records * sizeof(Persistent<RadianceRecord>));
+        }
+        CHECK(made > 2 * (frames.back().stats.heldIrradiance.records + frames.back().stats.heldRadiance.records)); // lives did end
+    }
+    // --max-lifespan auto bounds the window where it must (interpolated) and nowhere else; a number is kept.
+    CHECK(maxLifespanFor(TemporalSettings{}, TemporalMode::Interpolated) == kInterpolatedLifespan);
+    CHECK(maxLifespanFor(TemporalSettings{}, TemporalMode::Lifespan) == kNever);
+    CHECK(maxLifespanFor(TemporalSettings{}, TemporalMode::Extrapolated) == kNever);
+    TemporalSettings three;
+    three.maxLifespan = 3;
+    CHECK(maxLifespanFor(three, TemporalMode::Interpolated) == 3);
 }
 
 TEST_CASE("every temporal mode is bit-identical with 1 and 2 threads", "[temporal][determinism]") {

@@ -14,6 +14,8 @@ class Diffuse final : public Bsdf {
 public:
     explicit Diffuse(const Color3f &albedo) : albedo_(albedo) {}
     Color3f diffuseReflectance() const override { return albedo_; }
+    /// The albedo, for every wo (docs/algorithms.md §7.5).
+    Color3f directionalAlbedo(const Vector3f &) const override { return albedo_; }
     bool isGlossy() const override { return false; }
     const Color3f &albedo() const { return albedo_; }
 

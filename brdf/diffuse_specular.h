@@ -4,8 +4,12 @@
 // completes the sample from the selected lobes.
 #pragma once
 
+#include "brdf/lobe_albedo.h"
 #include "core/scene/bsdf.h"
 #include "core/util/sampling.h"
+
+#include <memory>
+#include <mutex>
 
 namespace trc {
 
@@ -16,6 +20,21 @@ public:
 
     Color3f diffuseReflectance() const final { return diffuse_; }
     bool isGlossy() const final { return (specular_ > 0.0f).any(); }
+    /// diffuse + the specular lobe's directional albedo (tabulated on first use; docs/algorithms.md §7.5).
+    Color3f directionalAlbedo(const Vector3f &wo) const final {
+        // rho(wo) = rho_d + rho_s(wo): the two lobes' albedos add (docs/algorithms.md §7.5).
+        if (!isGlossy()) return diffuse_;
+        std::call_once(specularAlbedoOnce_, [this] {
+            specularAlbedo_ = std::make_unique<LobeAlbedoTable>([this](const Vector3f &wo, const Point2f &u) {
+                const Vector3f wi = sampleSpecular(wo, u);
+                if (!bothAbove(wi, wo)) return Color3f(Color3f::Zero());
+                float pdf = 0.0f;
+                const Color3f f = evalSpecular(wi, wo, pdf);
+                return pdf > 0.0f ? Color3f(f * (wi.z() / pdf)) : Color3f(Color3f::Zero());
+            });
+        });
+        return diffuse_ + specularAlbedo_->at(wo.z());
+    }
 
 protected:
     /// f and sampling density of the specular lobe alone, for wi and wo both above the surface.
@@ -27,6 +46,9 @@ protected:
 
 private:
     float pSpecular_;
+    /// The specular lobe's directional albedo over cos(theta_o), made by the first directionalAlbedo().
+    mutable std::once_flag specularAlbedoOnce_;
+    mutable std::unique_ptr<LobeAlbedoTable> specularAlbedo_;
 
     /// Probabilities of choosing each lobe, renormalized over the selected ones (a lone lobe has 1).
     struct LobeChoice {

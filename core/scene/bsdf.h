@@ -58,6 +58,9 @@ public:
     virtual bool isGlossy() const = 0;
     /// Albedo of the Lambertian term (f contains diffuseReflectance / pi).
     virtual Color3f diffuseReflectance() const = 0;
+    /// Directional albedo rho(wo) = integral of f(wi, wo) cos(theta_i) over the hemisphere: the fraction of light
+    /// from every direction reflected toward wo (docs/algorithms.md §7.5). wo at or below the surface counts as grazing.
+    virtual Color3f directionalAlbedo(const Vector3f &wo) const = 0;
 
 protected:
     virtual Color3f doEval(const Vector3f &wi, const Vector3f &wo, BsdfLobe lobes) const = 0;

@@ -41,6 +41,45 @@ TEST_CASE("Phong albedo at normal incidence equals diffuse + specular", "[brdf]"
     }
 }
 
+TEST_CASE("directional albedo equals a brute-force quadrature of f cos over the hemisphere", "[brdf][aov]") {
+    const Diffuse d(Color3f(0.5f, 0.25f, 1.0f));
+    CHECK((d.directionalAlbedo(Vector3f(0.6f, 0.0f, 0.8f)) == Color3f(0.5f, 0.25f, 1.0f)).all());
+    const Phong phong(Color3f(0.2f, 0.1f, 0.3f), Color3f(0.5f, 0.7f, 0.2f), 12.0f);
+    const GGX smooth(Color3f(0.1f, 0.0f, 0.2f), Color3f(0.8f, 0.5f, 1.0f), 0.15f), rough(Color3f::Zero(), Color3f::Ones(), 0.8f);
+    // Cosines between the table's nodes (every 1/32) and on one, from near-normal to grazing.
+    for (float cosO : {0.97f, 0.8125f, 0.55f, 0.31f, 0.12f}) {
+        const Vector3f wo(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO);
+        for (const Bsdf *f : {static_cast<const Bsdf *>(&phong), static_cast<const Bsdf *>(&smooth), static_cast<const Bsdf *>(&rough)}) {
+            const Color3f rho = f->directionalAlbedo(wo);
+            // rho(wo) by the midpoint rule in (cos theta_i, phi_i), all three channels at once.
+            Eigen::Array3d q = Eigen::Array3d::Zero();
+            const int nMu = 3000, nPhi = 600;
+            for (int i = 0; i < nMu; ++i) {
+                const double mu = (i + 0.5) / nMu, sinT = std::sqrt(1 - mu * mu);
+                for (int j = 0; j < nPhi; ++j) {
+                    const double phi = 2 * M_PI * (j + 0.5) / nPhi;
+                    const Vector3f wi(float(sinT * std::cos(phi)), float(sinT * std::sin(phi)), float(mu));
+                    q += (f->eval(wi, wo) * wi.z()).cast<double>();
+                }
+            }
+            q *= 2 * M_PI / (double(nMu) * nPhi);
+            for (int c = 0; c < 3; ++c) {
+                INFO("cos theta_o " << cosO << ", channel " << c << ": table " << rho[c] << ", quadrature " << q[c]);
+                CHECK(double(rho[c]) == Approx(q[c]).epsilon(5e-3).margin(1e-4));
+            }
+        }
+    }
+    // Phong at normal incidence reflects diffuse + specular exactly (docs/algorithms.md §7.2).
+    const Color3f normal = phong.directionalAlbedo(Vector3f(0.0f, 0.0f, 1.0f));
+    for (int c = 0; c < 3; ++c) CHECK(normal[c] == Approx(Color3f(0.7f, 0.8f, 0.5f)[c]).epsilon(1e-3));
+    // A white lobe of Fresnel 1 never reflects more than arrives; a rough one loses part of it (single scattering).
+    for (float cosO : {1.0f, 0.5f, 0.01f}) {
+        const Vector3f wo(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO);
+        CHECK(rough.directionalAlbedo(wo).maxCoeff() < 0.9f);
+        CHECK(GGX(Color3f::Zero(), Color3f::Ones(), 0.01f).directionalAlbedo(wo).maxCoeff() <= 1.0f);
+    }
+}
+
 TEST_CASE("GGX distribution is normalized: integral of D cos = 1", "[brdf]") {
     for (float alpha : {0.05f, 0.2f, 0.7f}) {
         const GGX g(Color3f::Zero(), Color3f::Ones(), alpha);

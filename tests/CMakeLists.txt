@@ -7,6 +7,7 @@ add_executable(trc_tests
   apps/bench/test_ray_timing.cpp
   apps/cli/test_bad_input.cpp
   apps/cli/test_cli.cpp
+  apps/render/test_frame_layers.cpp
   apps/render/test_render_options.cpp
   apps/render/test_out_of_memory.cpp
   apps/render/test_records_file.cpp
@@ -18,6 +19,7 @@ add_executable(trc_tests
   core/image/test_flicker.cpp
   core/image/test_image.cpp
   core/render/test_accel.cpp
+  core/render/test_aov.cpp
   core/render/test_path_tracer.cpp
   core/render/test_render.cpp
   core/scene/test_animation.cpp

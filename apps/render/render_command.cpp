@@ -3,6 +3,7 @@
 #include "apps/render/checkpoint.h"
 #include "apps/render/render_settings.h"
 
+#include "core/image/frame_exr.h"
 #include "core/render/accel.h"
 #include "core/util/atomic_file.h"
 #include "core/util/binary_io.h"
@@ -166,19 +167,22 @@ static void removeWritten(const std::string &dir, const std::vector<std::string>
     if (!dirExisted && std::filesystem::is_empty(dir, ec)) std::filesystem::remove(dir, ec);
 }
 
-/// The one line for a render that could not get its memory: the image size and mode, the frame buffer's need, the peak reached.
+/// A frame's images: colour, albedo and normal (FrameResult).
+constexpr int kFrameImages = 3;
+
+/// The one line for a render that could not get its memory: the image size and mode, the frame buffers' need, the peak reached.
 static std::string outOfMemory(const RenderJob &job, RenderMode mode) {
-    const double bufferMb = double(job.render.width) * double(job.render.height) * double(sizeof(Color3f)) / (1024.0 * 1024.0);
+    const double bufferMb = kFrameImages * double(job.render.width) * double(job.render.height) * double(sizeof(Color3f)) / (1024.0 * 1024.0);
     char line[256];
-    std::snprintf(line, sizeof line, "trc render: out of memory rendering %dx%d in %s mode (its frame buffer alone needs %.0f MB; peak memory %.0f MB); nothing written",
+    std::snprintf(line, sizeof line, "trc render: out of memory rendering %dx%d in %s mode (its frame buffers (colour, albedo, normal) alone need %.0f MB; peak memory %.0f MB); nothing written",
                   job.render.width, job.render.height, renderModeNames().name(mode), bufferMb, peakRssMb());
     return line;
 }
 
-/// Takes and releases one frame's buffer, so a render that cannot hold a frame fails at once (std::bad_alloc)
+/// Takes and releases one frame's buffers, so a render that cannot hold a frame fails at once (std::bad_alloc)
 /// rather than after pass 1 has placed its records. The empty asm makes the pointer escape, so the allocation is made.
 static void probeFrameBuffer(const RenderJob &job) {
-    const std::unique_ptr<Color3f[]> buffer(new Color3f[size_t(job.render.width) * size_t(job.render.height)]);
+    const std::unique_ptr<Color3f[]> buffer(new Color3f[size_t(kFrameImages) * size_t(job.render.width) * size_t(job.render.height)]);
     asm volatile("" : : "g"(buffer.get()) : "memory");
 }
 
@@ -331,7 +335,7 @@ int renderCommand(const std::vector<std::string> &argv) {
         auto writeFrame = [&](int f, const FrameResult &result, double seconds, nlohmann::json extra, const Image *debug) {
             if (debug && !job.debugRecords.empty() && f == job.lastFrame) writePng(*debug, job.debugRecords, job.exposure);
             for (const char *ext : {"exr", "png"}) written.push_back(frameName(job.outDir, f, ext));
-            writeExr(result.image, frameName(job.outDir, f, "exr"));
+            writeFrameExr(result.image, result.albedo, result.normal, frameName(job.outDir, f, "exr"));
             writePng(result.image, frameName(job.outDir, f, "png"), job.exposure);
             nlohmann::json frame = {{"frame", f},
                                     {"seconds", seconds},

@@ -11,8 +11,9 @@ const CommandSpec &renderCommandSpec() {
     static const CommandSpec spec = [] {
         CommandSpec s{"render",
                       "SCENE.json [options]",
-                      "Renders the frames of an animated scene to OUT/frame_NNNN.exr (linear RGB float),\n"
-                      "OUT/frame_NNNN.png (sRGB preview) and OUT/stats.json. Options not given on the\n"
+                      "Renders the frames of an animated scene to OUT/frame_NNNN.exr (linear RGB float, with\n"
+                      "the denoiser layers albedo.R/G/B and normal.X/Y/Z), OUT/frame_NNNN.png (sRGB preview)\n"
+                      "and OUT/stats.json. Options not given on the\n"
                       "command line come from the scene's \"render\" block, then from the defaults below.",
                       {},
                       1};

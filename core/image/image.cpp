@@ -15,22 +15,29 @@
 
 namespace trc {
 
-void writeExr(const Image &image, const std::string &path) {
+void writeExr(const std::vector<ExrLayer> &layers, const std::string &path) {
+    if (layers.empty()) throw std::invalid_argument("writeExr: no layers for " + path);
+    const int w = layers[0].image->width, h = layers[0].image->height;
+    for (const ExrLayer &l : layers)
+        if (l.image->width != w || l.image->height != h) throw std::invalid_argument("writeExr: layers of different sizes for " + path);
     writeAtomically(path, [&](const std::string &tmp) {
-        Imf::Header header(image.width, image.height);
-        const char *names[3] = {"R", "G", "B"};
-        for (const char *n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+        Imf::Header header(w, h);
         Imf::FrameBuffer fb;
-        const size_t xStride = sizeof(Color3f), yStride = xStride * size_t(image.width);
-        char *base = const_cast<char *>(reinterpret_cast<const char *>(image.pixels.data()));
-        for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
+        const size_t xStride = sizeof(Color3f), yStride = xStride * size_t(w);
+        for (const ExrLayer &l : layers) {
+            char *base = const_cast<char *>(reinterpret_cast<const char *>(l.image->pixels.data()));
+            for (int c = 0; c < 3; ++c) {
+                header.channels().insert(l.channels[size_t(c)], Imf::Channel(Imf::FLOAT));
+                fb.insert(l.channels[size_t(c)], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
+            }
+        }
         Imf::OutputFile file(tmp.c_str(), header);
         file.setFrameBuffer(fb);
-        file.writePixels(image.height);
+        file.writePixels(h);
     });
 }
 
-Image readExr(const std::string &path) {
+Image readExr(const std::string &path, const ExrChannels &channels) {
     try {
         Imf::InputFile file(path.c_str());
         const Imath::Box2i dw = file.header().dataWindow();
@@ -39,11 +46,21 @@ Image readExr(const std::string &path) {
         Imf::FrameBuffer fb;
         const size_t xStride = sizeof(Color3f), yStride = xStride * size_t(w);
         char *base = reinterpret_cast<char *>(image.pixels.data()) - (size_t(dw.min.x) * xStride + size_t(dw.min.y) * yStride);
-        const char *names[3] = {"R", "G", "B"};
-        for (int c = 0; c < 3; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride, 1, 1, 0.0));
+        for (int c = 0; c < 3; ++c) fb.insert(channels[size_t(c)], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride, 1, 1, 0.0));
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
         return image;
+    } catch (const std::exception &e) {
+        throw InputError(path + ": cannot read EXR image (" + e.what() + ")");
+    }
+}
+
+std::vector<std::string> exrChannelNames(const std::string &path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        std::vector<std::string> names;
+        for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) names.emplace_back(it.name());
+        return names;
     } catch (const std::exception &e) {
         throw InputError(path + ": cannot read EXR image (" + e.what() + ")");
     }

@@ -3,6 +3,7 @@
 
 #include "core/util/math.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,26 @@ struct Image {
     const Color3f &at(int x, int y) const { return pixels[size_t(y) * size_t(width) + size_t(x)]; }
 };
 
+/// The names of the three channels an image is stored in, in an EXR file.
+using ExrChannels = std::array<std::string, 3>;
+/// The colour: R, G, B (the default layer every EXR reader shows).
+inline const ExrChannels kColorChannels{"R", "G", "B"};
+
+/// An image stored as three channels of an EXR file.
+struct ExrLayer {
+    ExrChannels channels;
+    const Image *image = nullptr;
+};
+
+/// Writes 32-bit float channels of layers of one size into one file (atomically).
+void writeExr(const std::vector<ExrLayer> &layers, const std::string &path);
 /// Writes 32-bit float R, G, B channels (atomically).
-void writeExr(const Image &image, const std::string &path);
-/// Reads the R, G, B channels of an EXR as float; missing channels read as 0.
+inline void writeExr(const Image &image, const std::string &path) { writeExr({{kColorChannels, &image}}, path); }
+/// Reads three channels of an EXR as float, R, G, B unless named; missing channels read as 0.
 /// Throws InputError naming the file when it cannot be read.
-Image readExr(const std::string &path);
+Image readExr(const std::string &path, const ExrChannels &channels = kColorChannels);
+/// The names of an EXR file's channels, sorted (InputError naming the file when it cannot be read).
+std::vector<std::string> exrChannelNames(const std::string &path);
 
 /// sRGB transfer function (IEC 61966-2-1) of a linear value, clamped to [0, 1].
 float linearToSrgb(float v);

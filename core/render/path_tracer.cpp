@@ -2,14 +2,6 @@
 
 namespace trc {
 
-Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, PCG32 &rng,
-                  RayCounters &rays) {
-    ++rays.camera;
-    Hit hit;
-    if (!accel.intersect(ray, hit)) return Color3f::Zero();
-    return radianceFromHit(accel, emitters, settings, ray, hit, true, rng, rays);
-}
-
 Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
                         PCG32 &rng, RayCounters &rays, FirstDirect *first) {
     const Scene &scene = accel.scene();

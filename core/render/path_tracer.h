@@ -30,14 +30,10 @@ struct FirstDirect {
 /// countEmission: add the hit's own emission (camera rays) or not (gather rays
 /// of the caches, whose direct light is computed per pixel).
 /// first, when given, draws the first hit's light samples from first->rng and receives their term in first->value.
+/// Every vertex gets direct light by next-event estimation (MIS-weighted against the BSDF sample that continues the
+/// path) and the path goes on along a direction importance-sampled from its BSDF. pt mode calls it at each camera
+/// ray's first hit with countEmission (core/render/renderer.h finds that hit).
 Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
                         PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr);
-
-/// Radiance along a camera ray. Emitters seen directly contribute their
-/// radiance; every later vertex gets direct light by next-event estimation
-/// (MIS-weighted against the BSDF sample that continues the path) and goes on
-/// along a direction importance-sampled from its BSDF.
-Color3f tracePath(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, PCG32 &rng,
-                  RayCounters &rays);
 
 } // namespace trc

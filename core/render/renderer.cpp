@@ -26,8 +26,10 @@ FrameResult renderFrame(Accel &accel, int frame, const RenderSettings &settings,
     accel.setFrame(float(frame));
     const Emitters emitters(accel);
     NoCounters none;
-    return renderImage(frameCamera(accel.scene(), frame, settings), frame, settings, progress, none,
-                       [&](const Ray &ray, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) { return tracePath(accel, emitters, settings.pt, ray, rng, rays); });
+    return renderImage(accel, frameCamera(accel.scene(), frame, settings), frame, settings, progress, none,
+                       [&](const Ray &ray, const ShadingPoint *first, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) {
+                           return radianceFromHit(accel, emitters, settings.pt, ray, first->hit, true, rng, rays);
+                       });
 }
 
 } // namespace trc

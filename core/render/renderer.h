@@ -1,10 +1,11 @@
 // Tile-parallel rendering of one frame with stratified sub-pixel samples and
-// a box filter. Each sample draws from its own generator seeded by
+// a box filter, with the first-hit albedo and normal layers beside the colour. Each sample draws from its own generator seeded by
 // (seed, frame, pixel, sample) (frame 0 for every frame with static noise), so the image is bit-identical
 // for any thread count.
 #pragma once
 
 #include "core/render/accel.h"
+#include "core/render/aov.h"
 #include "core/scene/camera.h"
 #include "core/image/image.h"
 #include "core/render/path_tracer.h"
@@ -44,7 +45,9 @@ struct NoCounters {
 };
 
 struct FrameResult {
-    Image image;
+    Image image;  ///< colour
+    Image albedo; ///< the first hits' albedo, averaged over each pixel's samples (docs/algorithms.md §8.4)
+    Image normal; ///< the first hits' world-space shading normal (x, y, z), averaged and not renormalized
     RayCounters rays;
     uint64_t invalidSamples = 0; ///< NaN/Inf path samples, replaced by black
 };
@@ -56,13 +59,17 @@ int tileCount(int width, int height);
 /// The sx x sy strata grid for n samples: the largest sx <= sqrt(n) dividing n.
 void strataGrid(int n, int &sx, int &sy);
 
-/// Renders an image whose every sample is radiance(cameraRay, rng, rays, counters, pixel): each tile keeps its own
-/// Counters (summed into `counters`, which must start at zero, in no fixed order: counts only, never pixels).
+/// Renders an image whose every sample is radiance(cameraRay, firstHit, rng, rays, counters, pixel), firstHit the
+/// shading point where the camera ray first meets accel's scene (nullptr where it escapes), and the AOV layers of
+/// those first hits. Each tile keeps its own Counters (summed into `counters`, which must start at zero, in no fixed
+/// order: counts only, never pixels).
 template <class Counters, class RadianceFn>
-FrameResult renderImage(const Camera &camera, int frame, const RenderSettings &settings, ProgressReporter *progress, Counters &counters,
-                        RadianceFn &&radiance) {
+FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, const RenderSettings &settings, ProgressReporter *progress,
+                        Counters &counters, RadianceFn &&radiance) {
     FrameResult result;
     result.image = Image(settings.width, settings.height);
+    result.albedo = Image(settings.width, settings.height);
+    result.normal = Image(settings.width, settings.height);
     const int tilesX = (settings.width + kTileSize - 1) / kTileSize;
     int sx, sy;
     strataGrid(settings.spp, sx, sy);
@@ -78,13 +85,22 @@ FrameResult renderImage(const Camera &camera, int frame, const RenderSettings &s
                     const uint64_t pixel = uint64_t(y) * uint64_t(settings.width) + uint64_t(x);
                     // The pixel is the mean of its samples (box filter, docs/algorithms.md §8.1), summed in double: a
                     // float sum of 1024-4096 samples drops the low bits of every addend (5e-5 relative at 4096).
-                    Eigen::Array3d sum = Eigen::Array3d::Zero();
+                    Eigen::Array3d sum = Eigen::Array3d::Zero(), albedoSum = Eigen::Array3d::Zero(), normalSum = Eigen::Array3d::Zero();
                     for (int s = 0; s < settings.spp; ++s) {
                         PCG32 rng = sampleRng(settings.seed, noiseFrame(settings, frame), pixel, uint32_t(s));
                         // Stratum (s % sx, s / sx) of the pixel, jittered.
                         const float px = float(x) + (float(s % sx) + rng.nextFloat()) / float(sx);
                         const float py = float(y) + (float(s / sx) + rng.nextFloat()) / float(sy);
-                        Color3f L = radiance(camera.generateRay(px, py), rng, rays, tileCounters, pixel);
+                        const Ray ray = camera.generateRay(px, py);
+                        ++rays.camera;
+                        Hit hit;
+                        const bool found = accel.intersect(ray, hit);
+                        const ShadingPoint sp = found ? makeShadingPoint(accel.scene(), hit, -ray.d) : ShadingPoint();
+                        const SampleAov aov = firstHitAov(found ? &sp : nullptr);
+                        // The AOVs get the colour's box filter over the same samples (docs/algorithms.md §8.4).
+                        albedoSum += aov.albedo.cast<double>();
+                        normalSum += aov.normal.array().cast<double>();
+                        Color3f L = found ? radiance(ray, &sp, rng, rays, tileCounters, pixel) : Color3f(Color3f::Zero());
                         if (!isFinite(L)) { // a NaN or Inf sample must never reach the image; it is counted
                             L = Color3f::Zero();
                             ++invalid;
@@ -92,6 +108,8 @@ FrameResult renderImage(const Camera &camera, int frame, const RenderSettings &s
                         sum += L.cast<double>();
                     }
                     result.image.at(x, y) = (sum / double(settings.spp)).cast<float>();
+                    result.albedo.at(x, y) = (albedoSum / double(settings.spp)).cast<float>();
+                    result.normal.at(x, y) = (normalSum / double(settings.spp)).cast<float>();
                 }
             {
                 std::lock_guard<std::mutex> lock(mutex);

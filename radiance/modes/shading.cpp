@@ -153,15 +153,12 @@ FrameResult shadeFrame(const FrameContext &c, const FrameCaches &caches, Progres
     const Timer t1;
     const RayTimes embree1 = RayTiming::totals();
     ShadingTile total;
-    FrameResult result = renderImage(c.camera, c.frame, c.rs, progress, total, [&](const Ray &ray, PCG32 &rng, RayCounters &rays, ShadingTile &tile, uint64_t pixel) {
-        ++rays.camera;
-        Hit hit;
-        if (!c.accel.intersect(ray, hit)) return Color3f(Color3f::Zero());
-        const Color3f L = radianceFromHit(c.accel, c.emitters, direct, ray, hit, true, rng, rays);
-        const ShadingPoint sp = makeShadingPoint(c.accel.scene(), hit, -ray.d);
-        if (!indirect || sp.material->isEmitter()) return L;
-        return Color3f(L + shadeIndirect(sp, rng, rays, tile, pixel));
-    });
+    FrameResult result = renderImage(c.accel, c.camera, c.frame, c.rs, progress, total,
+                                     [&](const Ray &ray, const ShadingPoint *sp, PCG32 &rng, RayCounters &rays, ShadingTile &tile, uint64_t pixel) {
+                                         const Color3f L = radianceFromHit(c.accel, c.emitters, direct, ray, sp->hit, true, rng, rays);
+                                         if (!indirect || sp->material->isEmitter()) return L;
+                                         return Color3f(L + shadeIndirect(*sp, rng, rays, tile, pixel));
+                                     });
     stats.secondsShading = t1.seconds();
     stats.embreeSecondsShading = (RayTiming::totals() - embree1).seconds;
     stats.pixels = uint64_t(c.rs.width) * uint64_t(c.rs.height);

@@ -32,7 +32,7 @@ TEST_CASE("a render that runs out of memory says so in one line, exit 1, and lea
         return;
     }
     test::TempDir dir;
-    // 16384x16384: the frame buffer alone needs 3 GB, twice the limit.
+    // 16384x16384: the colour buffer alone needs 3 GB, twice the limit (with the albedo and normal layers 9 GB).
     for (const char *mode : {"pt", "radiance"}) {
         const std::string out = dir.file(std::string("out-") + mode);
         const std::string args = test::sourcePath("scenes/glossy-spheres.json") + " --mode " + mode + " --frames 0:1 --temporal interpolated --resolution 16384x16384 --spp 1 --quiet --out " + out;

@@ -1,5 +1,6 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/image/frame_exr.h"
 #include "core/image/image.h"
 #include "core/image/image_metrics.h"
 #include "tests/support/test_util.h"
@@ -23,6 +24,34 @@ TEST_CASE("EXR written then read back is bit-identical", "[image]") {
     REQUIRE(b.width == 17);
     REQUIRE(b.height == 9);
     for (size_t i = 0; i < a.pixels.size(); ++i) CHECK((a.pixels[i] == b.pixels[i]).all());
+}
+
+TEST_CASE("a frame EXR's albedo and normal layers read back bit-identical, beside an unchanged colour", "[image][aov]") {
+    test::TempDir dir;
+    const Image colour = pattern(17, 9);
+    Image albedo(17, 9), normal(17, 9);
+    for (size_t i = 0; i < colour.pixels.size(); ++i) {
+        albedo.pixels[i] = Color3f(float(i) / 200.0f, 0.5f, 1.0f - float(i) / 300.0f);
+        normal.pixels[i] = Color3f(-0.6f, 0.0f, 0.8f) * (float(i % 5) / 4.0f);
+    }
+    writeFrameExr(colour, albedo, normal, dir.file("f.exr"));
+    CHECK(exrChannelNames(dir.file("f.exr")) ==
+          std::vector<std::string>{"B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "normal.X", "normal.Y", "normal.Z"});
+    const Image c = readExr(dir.file("f.exr")), a = readExr(dir.file("f.exr"), kAlbedoChannels), n = readExr(dir.file("f.exr"), kNormalChannels);
+    // The colour of a layered file is the colour of a colour-only one, bit for bit.
+    writeExr(colour, dir.file("c.exr"));
+    const Image plain = readExr(dir.file("c.exr"));
+    for (size_t i = 0; i < colour.pixels.size(); ++i) {
+        CHECK((c.pixels[i] == colour.pixels[i]).all());
+        CHECK((plain.pixels[i] == colour.pixels[i]).all());
+        CHECK((a.pixels[i] == albedo.pixels[i]).all());
+        CHECK((n.pixels[i] == normal.pixels[i]).all());
+    }
+    // A colour-only file has no layers: reading one gives 0 (the default of missing channels).
+    CHECK(exrChannelNames(dir.file("c.exr")) == std::vector<std::string>{"B", "G", "R"});
+    for (const Color3f &p : readExr(dir.file("c.exr"), kAlbedoChannels).pixels) CHECK((p == 0.0f).all());
+    // Layers of different sizes are refused.
+    CHECK_THROWS(writeFrameExr(colour, Image(3, 3), normal, dir.file("bad.exr")));
 }
 
 TEST_CASE("atomic writes leave no temporary files", "[image]") {

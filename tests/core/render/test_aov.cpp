@@ -46,7 +46,7 @@ TEST_CASE("the albedo layer of a diffuse plane filling the view is its reflectan
     }
 }
 
-TEST_CASE("pixels whose samples escape have albedo and normal 0; an emitter seen directly has albedo 1", "[render][aov]") {
+TEST_CASE("pixels whose samples escape have albedo and normal 0, the mean normal is not renormalized; an emitter seen directly has albedo 1", "[render][aov]") {
     // The plane covers x >= 0 only: the left columns look into nothing.
     const FrameResult r = renderPtFrame(planeScene(R"({"type": "diffuse", "albedo": [0.3, 0.3, 0.3]})", 0.0f), test::smallSettings(8, 8, 4, 1));
     for (int y = 0; y < 8; ++y) {
@@ -54,6 +54,19 @@ TEST_CASE("pixels whose samples escape have albedo and normal 0; an emitter seen
         CHECK((r.normal.at(0, y) == 0.0f).all());
         CHECK((r.albedo.at(7, y) == 0.3f).all());
     }
+    // 9 columns: the middle one straddles the plane's edge. Its normal is the mean of the samples' unit normals and
+    // of the escaped samples' zeros, not renormalized: shorter than 1, by the fraction of samples that hit (as the albedo).
+    const FrameResult edge = renderPtFrame(planeScene(R"({"type": "diffuse", "albedo": [0.5, 0.5, 0.5]})", 0.0f, 9), test::smallSettings(9, 9, 16, 1));
+    int straddling = 0;
+    for (int y = 0; y < 9; ++y) {
+        const float length = edge.normal.at(4, y).matrix().norm();
+        INFO("row " << y << ": normal length " << length << ", albedo " << edge.albedo.at(4, y).x());
+        CHECK(length > 0.0f);
+        CHECK(length < 1.0f);
+        CHECK(edge.albedo.at(4, y).x() == Approx(0.5f * length).epsilon(1e-6));
+        straddling += length > 0.0f && length < 1.0f;
+    }
+    CHECK(straddling == 9);
     const FrameResult e = renderPtFrame(planeScene(R"({"type": "emitter", "radiance": [5, 1, 0]})"), test::smallSettings(8, 8, 4, 1));
     for (const Color3f &a : e.albedo.pixels) CHECK((a == 1.0f).all());
 }

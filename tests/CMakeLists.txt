@@ -29,6 +29,7 @@ add_executable(trc_tests
   core/sh/test_sh_projection.cpp
   core/sh/test_sh_rotation.cpp
   radiance/glossy/test_radiance_cache.cpp
+  radiance/glossy/test_ringing.cpp
   radiance/irradiance/test_irradiance_cache.cpp
   radiance/modes/test_hard_scenes.cpp
   radiance/modes/test_lookup_rate.cpp

@@ -223,6 +223,13 @@ static std::optional<RecordsFile> recordsInput(const RenderJob &job, const Scene
     return file;
 }
 
+/// stats.json "materials": the scene's material names in order, so that the EXRs' material.id indexes them.
+static nlohmann::json materialNames(const Scene &scene) {
+    nlohmann::json names = nlohmann::json::array();
+    for (const Material &m : scene.materials) names.push_back(m.name);
+    return names;
+}
+
 static TemporalJob temporalJob(const RenderJob &job, const TemporalPlan &temporal, const Effects &effects, int firstFrame, int lastFrame) {
     return {firstFrame, lastFrame, job.render, job.cache, job.temporal, temporal.mode, temporal.neverExpire, effects.lightsMove(), job.quiet};
 }
@@ -301,6 +308,7 @@ int renderCommand(const std::vector<std::string> &argv) {
                                 {"settings", job.toJson(threads.count())},
                                 {"mode", renderModeNames().name(mode)},
                                 {"effects", effects.toJson()},
+                                {"materials", materialNames(scene)},
                                 {"seconds_shading_plan", planSeconds},
                                 {"frames", nlohmann::json::array()}};
         if (cached) stats["temporal"] = {{"mode", temporalModeNames().name(temporal.mode)}, {"never_expire", temporal.neverExpire}, {"max_lifespan", maxLifespanJson(maxLifespanFor(job.temporal, temporal.mode))}, {"why", temporal.why}};
@@ -338,7 +346,7 @@ int renderCommand(const std::vector<std::string> &argv) {
         auto writeFrame = [&](int f, const FrameResult &result, double seconds, nlohmann::json extra, const Image *debug) {
             if (debug && !job.debugRecords.empty() && f == job.lastFrame) writePng(*debug, job.debugRecords, job.exposure);
             for (const char *ext : {"exr", "png"}) written.push_back(frameName(job.outDir, f, ext));
-            writeFrameExr(result.image, result.albedo, result.normal, frameName(job.outDir, f, "exr"));
+            writeFrameExr(result.image, result.albedo, result.normal, result.material, frameName(job.outDir, f, "exr"));
             writePng(result.image, frameName(job.outDir, f, "png"), job.exposure);
             nlohmann::json frame = {{"frame", f},
                                     {"seconds", seconds},

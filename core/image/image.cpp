@@ -27,6 +27,7 @@ void writeExr(const std::vector<ExrLayer> &layers, const std::string &path) {
         for (const ExrLayer &l : layers) {
             char *base = const_cast<char *>(reinterpret_cast<const char *>(l.image->pixels.data()));
             for (int c = 0; c < 3; ++c) {
+                if (l.channels[size_t(c)].empty()) continue; // a layer of fewer than three channels
                 header.channels().insert(l.channels[size_t(c)], Imf::Channel(Imf::FLOAT));
                 fb.insert(l.channels[size_t(c)], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
             }
@@ -46,7 +47,8 @@ Image readExr(const std::string &path, const ExrChannels &channels) {
         Imf::FrameBuffer fb;
         const size_t xStride = sizeof(Color3f), yStride = xStride * size_t(w);
         char *base = reinterpret_cast<char *>(image.pixels.data()) - (size_t(dw.min.x) * xStride + size_t(dw.min.y) * yStride);
-        for (int c = 0; c < 3; ++c) fb.insert(channels[size_t(c)], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride, 1, 1, 0.0));
+        for (int c = 0; c < 3; ++c)
+            if (!channels[size_t(c)].empty()) fb.insert(channels[size_t(c)], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride, 1, 1, 0.0));
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
         return image;

@@ -24,7 +24,7 @@ using ExrChannels = std::array<std::string, 3>;
 /// The colour: R, G, B (the default layer every EXR reader shows).
 inline const ExrChannels kColorChannels{"R", "G", "B"};
 
-/// An image stored as three channels of an EXR file.
+/// An image stored as three channels of an EXR file (fewer where names are empty: those channels are not written).
 struct ExrLayer {
     ExrChannels channels;
     const Image *image = nullptr;
@@ -34,7 +34,7 @@ struct ExrLayer {
 void writeExr(const std::vector<ExrLayer> &layers, const std::string &path);
 /// Writes 32-bit float R, G, B channels (atomically).
 inline void writeExr(const Image &image, const std::string &path) { writeExr({{kColorChannels, &image}}, path); }
-/// Reads three channels of an EXR as float, R, G, B unless named; missing channels read as 0.
+/// Reads three channels of an EXR as float, R, G, B unless named; missing channels (and empty names) read as 0.
 /// Throws InputError naming the file when it cannot be read.
 Image readExr(const std::string &path, const ExrChannels &channels = kColorChannels);
 /// The names of an EXR file's channels, sorted (InputError naming the file when it cannot be read).

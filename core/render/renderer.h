@@ -1,5 +1,5 @@
 // Tile-parallel rendering of one frame with stratified sub-pixel samples and
-// a box filter, with the first-hit albedo and normal layers beside the colour. Each sample draws from its own generator seeded by
+// a box filter, with the first-hit albedo, normal and material layers beside the colour. Each sample draws from its own generator seeded by
 // (seed, frame, pixel, sample) (frame 0 for every frame with static noise), so the image is bit-identical
 // for any thread count.
 #pragma once
@@ -48,6 +48,7 @@ struct FrameResult {
     Image image;  ///< colour
     Image albedo; ///< the first hits' albedo, averaged over each pixel's samples (docs/algorithms.md §8.4)
     Image normal; ///< the first hits' world-space shading normal (x, y, z), averaged and not renormalized
+    Image material; ///< in every channel: the index in Scene::materials most of the pixel's first hits have, -1 where most escape
     RayCounters rays;
     uint64_t invalidSamples = 0; ///< NaN/Inf path samples, replaced by black
 };
@@ -70,6 +71,7 @@ FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, con
     result.image = Image(settings.width, settings.height);
     result.albedo = Image(settings.width, settings.height);
     result.normal = Image(settings.width, settings.height);
+    result.material = Image(settings.width, settings.height);
     const int tilesX = (settings.width + kTileSize - 1) / kTileSize;
     int sx, sy;
     strataGrid(settings.spp, sx, sy);
@@ -79,6 +81,7 @@ FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, con
             RayCounters rays;
             Counters tileCounters;
             uint64_t invalid = 0;
+            MaterialVote vote;
             const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
             for (int y = y0; y < std::min(y0 + kTileSize, settings.height); ++y)
                 for (int x = x0; x < std::min(x0 + kTileSize, settings.width); ++x) {
@@ -86,6 +89,7 @@ FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, con
                     // The pixel is the mean of its samples (box filter, docs/algorithms.md §8.1), summed in double: a
                     // float sum of 1024-4096 samples drops the low bits of every addend (5e-5 relative at 4096).
                     Eigen::Array3d sum = Eigen::Array3d::Zero(), albedoSum = Eigen::Array3d::Zero(), normalSum = Eigen::Array3d::Zero();
+                    vote.clear();
                     for (int s = 0; s < settings.spp; ++s) {
                         PCG32 rng = sampleRng(settings.seed, noiseFrame(settings, frame), pixel, uint32_t(s));
                         // Stratum (s % sx, s / sx) of the pixel, jittered.
@@ -100,6 +104,7 @@ FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, con
                         // The AOVs get the colour's box filter over the same samples (docs/algorithms.md §8.4).
                         albedoSum += aov.albedo.cast<double>();
                         normalSum += aov.normal.array().cast<double>();
+                        vote.add(aov.material); // the material layer is the samples' majority (docs/algorithms.md §8.4)
                         Color3f L = found ? radiance(ray, &sp, rng, rays, tileCounters, pixel) : Color3f(Color3f::Zero());
                         if (!isFinite(L)) { // a NaN or Inf sample must never reach the image; it is counted
                             L = Color3f::Zero();
@@ -110,6 +115,7 @@ FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, con
                     result.image.at(x, y) = (sum / double(settings.spp)).cast<float>();
                     result.albedo.at(x, y) = (albedoSum / double(settings.spp)).cast<float>();
                     result.normal.at(x, y) = (normalSum / double(settings.spp)).cast<float>();
+                    result.material.at(x, y) = Color3f::Constant(float(vote.winner()));
                 }
             {
                 std::lock_guard<std::mutex> lock(mutex);

@@ -26,17 +26,20 @@ TEST_CASE("EXR written then read back is bit-identical", "[image]") {
     for (size_t i = 0; i < a.pixels.size(); ++i) CHECK((a.pixels[i] == b.pixels[i]).all());
 }
 
-TEST_CASE("a frame EXR's albedo and normal layers read back bit-identical, beside an unchanged colour", "[image][aov]") {
+TEST_CASE("a frame EXR's albedo, normal and material layers read back bit-identical, beside an unchanged colour", "[image][aov]") {
     test::TempDir dir;
     const Image colour = pattern(17, 9);
-    Image albedo(17, 9), normal(17, 9);
+    Image albedo(17, 9), normal(17, 9), material(17, 9);
     for (size_t i = 0; i < colour.pixels.size(); ++i) {
+        material.pixels[i] = Color3f::Constant(float(int(i % 4) - 1)); // -1 (escaped), 0, 1, 2
         albedo.pixels[i] = Color3f(float(i) / 200.0f, 0.5f, 1.0f - float(i) / 300.0f);
         normal.pixels[i] = Color3f(-0.6f, 0.0f, 0.8f) * (float(i % 5) / 4.0f);
     }
-    writeFrameExr(colour, albedo, normal, dir.file("f.exr"));
+    writeFrameExr(colour, albedo, normal, material, dir.file("f.exr"));
+    // The material layer is one channel: the image's first.
     CHECK(exrChannelNames(dir.file("f.exr")) ==
-          std::vector<std::string>{"B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "normal.X", "normal.Y", "normal.Z"});
+          std::vector<std::string>{"B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "material.id", "normal.X", "normal.Y", "normal.Z"});
+    const Image m = readExr(dir.file("f.exr"), kMaterialChannels);
     const Image c = readExr(dir.file("f.exr")), a = readExr(dir.file("f.exr"), kAlbedoChannels), n = readExr(dir.file("f.exr"), kNormalChannels);
     // The colour of a layered file is the colour of a colour-only one, bit for bit.
     writeExr(colour, dir.file("c.exr"));
@@ -46,12 +49,13 @@ TEST_CASE("a frame EXR's albedo and normal layers read back bit-identical, besid
         CHECK((plain.pixels[i] == colour.pixels[i]).all());
         CHECK((a.pixels[i] == albedo.pixels[i]).all());
         CHECK((n.pixels[i] == normal.pixels[i]).all());
+        CHECK((m.pixels[i] == Color3f(material.pixels[i].x(), 0.0f, 0.0f)).all()); // the unnamed channels read as 0
     }
     // A colour-only file has no layers: reading one gives 0 (the default of missing channels).
     CHECK(exrChannelNames(dir.file("c.exr")) == std::vector<std::string>{"B", "G", "R"});
     for (const Color3f &p : readExr(dir.file("c.exr"), kAlbedoChannels).pixels) CHECK((p == 0.0f).all());
     // Layers of different sizes are refused.
-    CHECK_THROWS(writeFrameExr(colour, Image(3, 3), normal, dir.file("bad.exr")));
+    CHECK_THROWS(writeFrameExr(colour, Image(3, 3), normal, material, dir.file("bad.exr")));
 }
 
 TEST_CASE("atomic writes leave no temporary files", "[image]") {

@@ -116,3 +116,45 @@ TEST_CASE("the AOV layers are the same in pt, diffuse and radiance modes and for
     for (size_t i = 1; i < pt1.albedo.pixels.size(); ++i) differing += !(pt1.albedo.pixels[i] == pt1.albedo.pixels[0]).all();
     CHECK(differing > 0);
 }
+
+TEST_CASE("a material vote goes to the material most samples hit, a tie to the one hit first, none to -1", "[render][aov]") {
+    MaterialVote v;
+    CHECK(v.winner() == -1);
+    for (int m : {2, -1, -1, 2, 2}) v.add(m);
+    CHECK(v.winner() == 2);
+    v.clear();
+    for (int m : {3, 1, 1, 3}) v.add(m);
+    CHECK(v.winner() == 3);
+    v.clear();
+    for (int m : {-1, 0, -1}) v.add(m);
+    CHECK(v.winner() == -1);
+}
+
+TEST_CASE("the material layer names each pixel's material: two planes of different materials and an escaped corner", "[render][aov]") {
+    // Plane "a" (diffuse) covers x <= 0, plane "b" (GGX) the quadrant x >= 0, y <= 0; the quadrant x > 0, y > 0 looks into
+    // nothing. 8 x 8 pixels, the edges on pixel borders: every sample of a pixel sees the same thing.
+    const Scene scene = parseScene(R"({
+      "camera": {"resolution": [8, 8], "fov": 20, "keys": [{"eye": [0, 0, 3], "target": [0, 0, 0]}]},
+      "materials": {"light": {"type": "emitter", "radiance": [2, 2, 2]}, "b": {"type": "ggx", "diffuse": [0.1, 0.1, 0.1], "specular": [0.8, 0.8, 0.8], "alpha": 0.2},
+                    "a": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+      "objects": [{"name": "left", "quad": {"origin": [-5, -5, 0], "edge_u": [5, 0, 0], "edge_v": [0, 10, 0]}, "material": "a"},
+                  {"name": "right", "quad": {"origin": [0, -5, 0], "edge_u": [5, 0, 0], "edge_v": [0, 5, 0]}, "material": "b"},
+                  {"name": "lamp", "quad": {"origin": [-1, -1, 4], "edge_u": [0, 2, 0], "edge_v": [2, 0, 0]}, "material": "light"}]})",
+                                   "two-planes.json");
+    auto nameOf = [&](float id) { return id < 0.0f ? std::string("(escaped)") : scene.materials[size_t(id)].name; };
+    const RenderSettings rs = test::smallSettings(8, 8, 4, 1);
+    const FrameResult pt = renderPtFrame(scene, rs), radiance = test::renderCacheMode(scene, true, 0, rs, {}, 1);
+    for (const FrameResult *r : {&pt, &radiance})
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) {
+                const Color3f m = r->material.at(x, y);
+                INFO("pixel (" << x << ", " << y << "): " << m.transpose());
+                CHECK((m == Color3f::Constant(m.x())).all()); // one value in every channel
+                CHECK(m.x() == std::round(m.x()));
+                // Row 0 is the top of the image (+y): the escaped quadrant is top right.
+                CHECK(nameOf(m.x()) == (x < 4 ? "a" : y < 4 ? "(escaped)" : "b"));
+            }
+    // The colour does not depend on the layer: escaped pixels are black, the others lit.
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) CHECK((pt.image.at(x, y) > 0.0f).all() == !(x >= 4 && y < 4));
+}

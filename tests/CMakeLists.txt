@@ -98,10 +98,14 @@ add_test(NAME temporal_reuse_tool
 add_test(NAME denoise_tool
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_denoise.py
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/denoise-tests)
+# tools/error_split.py (band limit, interpolation, record noise per material) on a tiny glossy frame (tools/test_error_split.py).
+add_test(NAME error_split_tool
+  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_error_split.py
+          --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/error-split-tests)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
-  report_browser temporal_reuse_tool denoise_tool PROPERTIES SKIP_RETURN_CODE 77)
+  report_browser temporal_reuse_tool denoise_tool error_split_tool PROPERTIES SKIP_RETURN_CODE 77)
 # Label "venv": the tests of tools/ in the venv. The sanitizer suite (CMakePresets.json, asan) leaves them out: they test
 # Python tools, whose C++ paths the suite covers already; the release suite runs them.
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
-  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input report_browser temporal_reuse_tool denoise_tool PROPERTIES LABELS venv)
+  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input report_browser temporal_reuse_tool denoise_tool error_split_tool PROPERTIES LABELS venv)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -259,7 +259,10 @@ def split_scene(a, scene):
                 "fallbacks": f.get("irradiance_lookups", {}).get("fallbacks", 0) + f.get("radiance_lookups", {}).get("fallbacks", 0),
                 "lookups": f.get("irradiance_lookups", {}).get("lookups", 0) + f.get("radiance_lookups", {}).get("lookups", 0),
                 "seconds": s.get("total_seconds", 0.0), "sh_order": s["settings"]["sh_order"], "hemisphere": s["settings"]["hemisphere"]}
-    return {"scene": name, "pixels": int(material.size), "sh_order": order, "hemisphere": hemisphere,
+    # The pixels that ask for a record (§6.3): a non-emitter first hit. MTL materials (no type here) count as asking.
+    emitters = [i for i, n in enumerate(names) if types.get(n) == "emitter"]
+    asking = int(((material >= 0) & ~np.isin(material, emitters)).sum())
+    return {"scene": name, "pixels": int(material.size), "pixels_asking": asking, "sh_order": order, "hemisphere": hemisphere,
             "variants": {k: " ".join(v) for k, v in variants.items()}, "runs": {k: run_info(s) for k, s in runs.items()}, "rows": rows}
 
 
@@ -279,13 +282,13 @@ def table_lines(a, results, when):
                              + " | ".join(f"{m[k]['removed']:.{digits}f} ({m[k]['own']:.{digits}f})" for k in PARTS)
                              + f" | {m['residual']:.{digits}f} |")
         lines.append("")
-    lines += ["Runs (records created; records per pixel needing one; lookups without a record in reach, path traced; seconds):", "",
+    lines += ["Runs (records created; records per pixel that asks for one, i.e. whose first hit is no emitter; lookups without a record in reach, path traced; seconds):", "",
               "| scene | default (order, hemisphere) | band limit | interpolation | record noise |", "|---|---|---|---|---|"]
     for r in results:
         cells = []
         for k in ["default"] + PARTS:
             ri = r["runs"][k]
-            need = ri["pixels_needing_record"] * r["pixels"]
+            need = r["pixels_asking"]
             cells.append(f"{ri['records']} rec, {ri['records'] / need if need else 0:.2f}/px, {ri['fallbacks']} fb, {ri['seconds']:.1f} s"
                          + (f" (order {ri['sh_order']}, M {ri['hemisphere']})" if k in ("default", "band", "noise") else ""))
         lines.append(f"| {r['scene']} | " + " | ".join(cells) + " |")

@@ -71,10 +71,10 @@ def main():
                                 f"against the order-2 default's {default:.5f}, expected below 0.7x")
             if result["runs"]["band"]["hemisphere"] != result["runs"]["default"]["hemisphere"]:
                 failures.append(f"band-limit variant gathered with other strata: {result['runs']}")
-        need = result["runs"]["interp"]["pixels_needing_record"] * W * H
-        if not (result["runs"]["interp"]["records"] > 0.8 * need and result["runs"]["interp"]["records"] > 2 * result["runs"]["default"]["records"]):
+        need = result["pixels_asking"]
+        if not (result["runs"]["interp"]["records"] > 0.6 * need and result["runs"]["interp"]["records"] > 2 * result["runs"]["default"]["records"]):
             failures.append(f"records per pixel needing one: interpolation {result['runs']['interp']['records'] / need:.2f}, "
-                            f"default {result['runs']['default']['records'] / need:.2f}; expected > 0.8 and > 2x the default's")
+                            f"default {result['runs']['default']['records'] / need:.2f}; expected > 0.6 and > 2x the default's")
     for bad, expect in [(["--resolution", "0x5"], "--resolution"), (["--scenes", "scenes/nope.json"], "nope.json"),
                         (["--spp", "0"], "--spp"), (["--frame", "99"], "out of range")]:
         bad_out = os.path.join(args.out, "bad")

@@ -90,6 +90,15 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
         state.retired = std::min(std::max(job.firstFrame, state.shadeNext), state.recordsNext - 1);
         seq.retire(state.retired);
     };
+    // Shades frame t from its caches, gives it to the sink and checkpoints.
+    const auto deliver = [&](int t, const FrameCaches &caches, TemporalFrameStats &stats, bool recordsChanged) {
+        const Timer t1;
+        const FrameResult result = shade(accel, plan, job, t, caches, stats);
+        stats.secondsFrame += t1.seconds();
+        sink(t, result, stats, seq.lives(accel.scene(), t));
+        state.shadeNext = t + 1;
+        save(recordsChanged);
+    };
     // Interpolated pass 2: shades the frames not yet shaded before `before` (those whose records pass 1 has settled).
     const auto shadeBefore = [&](int before) {
         for (int t = std::max(job.firstFrame, state.shadeNext); t < before && t <= job.shadeLast; ++t) {
@@ -100,11 +109,8 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
             const Emitters emitters(accel);
             const Camera camera = frameCamera(accel.scene(), t, job.render);
             seq.fill(StepContext{accel, emitters, camera, plan, job, t}, caches, job.mode);
-            const FrameResult result = shade(accel, plan, job, t, caches, stats);
             stats.secondsFrame += t1.seconds();
-            sink(t, result, stats, seq.lives(accel.scene(), t));
-            state.shadeNext = t + 1;
-            save(false);
+            deliver(t, caches, stats, false);
         }
         retire();
     };
@@ -125,12 +131,7 @@ void renderTemporalSequence(Accel &accel, const ShadingPlan &plan, const Tempora
             shadeBefore(seq.settledBefore(t, job.lastFrame, job.neverExpire));
             continue;
         }
-        const Timer t1;
-        const FrameResult result = shade(accel, plan, job, t, caches, stats);
-        stats.secondsFrame += t1.seconds();
-        sink(t, result, stats, seq.lives(accel.scene(), t));
-        state.shadeNext = t + 1;
-        save(true);
+        deliver(t, caches, stats, true);
         retire();
     }
     records.done();

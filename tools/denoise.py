@@ -101,6 +101,43 @@ def write_exr(path, channels):
     write_atomic_with(path, lambda tmp: OpenEXR.File(header, channels).write(tmp))
 
 
+def denoise_image(colour, albedo=None, normal=None, clean_aux=False, quality="high"):
+    """(denoised float32 (h, w, 3), seconds) of one linear HDR image with OIDN's RT filter (CPU device), given the
+    albedo and normal (h, w, 3) as its auxiliary images, or the colour alone when they are None. The seconds are those
+    of the call (pyoidn makes the device and the filter, runs it); the study and this tool time the same thing."""
+    import pyoidn  # only when denoising: bad input fails fast and without the library
+    f32 = lambda a: None if a is None else np.ascontiguousarray(a, dtype=np.float32)
+    t0 = time.perf_counter()
+    result = pyoidn.denoise(f32(colour), f32(albedo), f32(normal), hdr=True, clean_aux=clean_aux, quality=quality)
+    return np.asarray(result, np.float32), time.perf_counter() - t0
+
+
+def denoise_frames(paths, out, aux=True, clean_aux=False, quality="high", exposure=0.0, png=True, report=None):
+    """Denoises the frame EXRs `paths` (checked with check_channels) into out/frame_NNNN.exr (and .png when png);
+    returns the seconds of each frame (stacking the channels and OIDN; not reading or writing). report(name, s) is
+    called after each frame. InputError for an EXR that cannot be read."""
+    os.makedirs(out, exist_ok=True)
+    seconds = []
+    for path in paths:
+        ch = read_channels(path)
+        t0 = time.perf_counter()
+        colour = stack(ch, COLOUR)
+        albedo, normal = (stack(ch, ALBEDO), stack(ch, NORMAL)) if aux else (None, None)
+        result, _ = denoise_image(colour, albedo, normal, clean_aux, quality)
+        seconds.append(time.perf_counter() - t0)
+        name = os.path.splitext(os.path.basename(path))[0]
+        written = {c: np.ascontiguousarray(result[:, :, i]) for i, c in enumerate(COLOUR)}
+        written.update({c: v for c, v in ch.items() if c not in COLOUR})  # the layers, copied through
+        write_exr(os.path.join(out, name + ".exr"), written)
+        if png:
+            preview = srgb_preview(result, exposure)
+            write_atomic_with(os.path.join(out, name + ".png"),
+                              lambda tmp: Image.fromarray(preview, "RGB").save(tmp, format="PNG"))
+        if report:
+            report(name, seconds[-1])
+    return seconds
+
+
 def main(argv):
     p = Parser(prog=PROG, description="Denoises trc render's frames with OIDN, using the albedo and normal layers.")
     p.add_argument("input", metavar="OUT", help="a folder of frame_NNNN.exr written by trc render")
@@ -120,29 +157,13 @@ def main(argv):
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
-    import pyoidn  # only now: bad input fails fast and without the library
-
     out = args.out or os.path.normpath(args.input) + "_denoised"
-    os.makedirs(out, exist_ok=True)
-    seconds = []
-    for path in paths:
-        try:
-            ch = read_channels(path)
-        except InputError as e:
-            print(f"{PROG}: error: {e}", file=sys.stderr)
-            return 2
-        t0 = time.perf_counter()
-        colour = stack(ch, COLOUR)
-        albedo, normal = (stack(ch, ALBEDO), stack(ch, NORMAL)) if aux else (None, None)
-        result = pyoidn.denoise(colour, albedo, normal, hdr=True, clean_aux=args.clean_aux, quality=args.quality)
-        seconds.append(time.perf_counter() - t0)
-        name = os.path.splitext(os.path.basename(path))[0]
-        written = {c: np.ascontiguousarray(result[:, :, i]) for i, c in enumerate(COLOUR)}
-        written.update({c: v for c, v in ch.items() if c not in COLOUR})  # the layers, copied through
-        write_exr(os.path.join(out, name + ".exr"), written)
-        png = srgb_preview(result, args.exposure)
-        write_atomic_with(os.path.join(out, name + ".png"), lambda tmp: Image.fromarray(png, "RGB").save(tmp, format="PNG"))
-        print(f"{name}: {seconds[-1]:.3f} s")
+    try:
+        seconds = denoise_frames(paths, out, aux, args.clean_aux, args.quality, args.exposure,
+                                 report=lambda name, s: print(f"{name}: {s:.3f} s"))
+    except InputError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
     print(f"{PROG}: denoised {len(paths)} frame(s) of {args.input} ({'colour only' if not aux else 'colour + albedo + normal'}) "
           f"in {sum(seconds):.3f} s, {sum(seconds) / len(seconds):.3f} s per frame -> {out}")
     return 0

@@ -377,11 +377,21 @@ def sensor_dict(mi, scene, frame, spp, width, height, seed):
                      "component_format": "float32", "rfilter": {"type": "box"}}}
 
 
-def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir):
-    """Mitsuba scene dict of one frame of a (checked) trc scene; meshes go to mesh_dir as PLY."""
+# The AOVs a denoiser takes (OIDN's albedo and normal): Mitsuba's aov integrator around the path integrator, which
+# renders the colour and, at the first hit of the same camera rays, the BSDF's eval_diffuse_reflectance and the
+# world-space shading normal (not turned toward the camera; 0 where the ray leaves the scene).
+DENOISER_AOVS = "albedo:albedo,nn:sh_normal"
+
+
+def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir, aovs=None):
+    """Mitsuba scene dict of one frame of a (checked) trc scene; meshes go to mesh_dir as PLY. aovs (e.g.
+    DENOISER_AOVS): the path integrator inside Mitsuba's aov integrator with those AOVs."""
     scene_dir = os.path.dirname(os.path.abspath(scene_path))
+    integrator = {"type": "path", "max_depth": int(bounces) + 2}
+    if aovs:
+        integrator = {"type": "aov", "aovs": aovs, "integrator": integrator}
     out = {"type": "scene",
-           "integrator": {"type": "path", "max_depth": int(bounces) + 2},
+           "integrator": integrator,
            "sensor": sensor_dict(mi, scene, frame, spp, width, height, seed)}
     materials = scene.get("materials", {})
     for i, obj in enumerate(scene.get("objects", [])):
@@ -406,11 +416,11 @@ def resolve_settings(scene, scene_path, frame, spp, bounces, resolution):
 
 
 def load_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, seed=0,
-               variant=DEFAULT_VARIANT, xml=None):
+               variant=DEFAULT_VARIANT, xml=None, aovs=None):
     """Load one frame of a trc scene into Mitsuba: returns (mi module, mi.Scene, spp).
 
     spp, bounces and resolution default to the scene's; xml, if given, is a path for
-    the scene as Mitsuba XML (its PLY meshes then stay in <xml stem>-meshes/)."""
+    the scene as Mitsuba XML (its PLY meshes then stay in <xml stem>-meshes/); aovs: see convert."""
     scene = load_scene(scene_path)
     check_supported(scene, scene_path)
     spp, bounces, (width, height) = resolve_settings(scene, scene_path, frame, spp, bounces, resolution)
@@ -421,7 +431,7 @@ def load_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, see
             mesh_dir = os.path.splitext(os.path.abspath(xml))[0] + "-meshes"
             os.makedirs(mesh_dir, exist_ok=True)
         try:
-            d = convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir)
+            d = convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir, aovs)
         except (KeyError, TypeError, ValueError, IndexError) as e:
             raise InputError(f"{scene_path}: malformed scene ({type(e).__name__}: {e}); "
                              "`trc info` names the problem")
@@ -435,6 +445,16 @@ def render_loaded(mi, mi_scene, spp, seed):
     start = time.perf_counter()
     image = np.array(mi.render(mi_scene, spp=spp, seed=seed), dtype=np.float32)[:, :, :3]
     return image, time.perf_counter() - start
+
+
+def render_loaded_aovs(mi, mi_scene, spp, seed):
+    """Render a scene loaded with aovs=DENOISER_AOVS: (colour, albedo, normal, seconds), each float32 (h, w, 3)."""
+    start = time.perf_counter()
+    image = np.array(mi.render(mi_scene, spp=spp, seed=seed), dtype=np.float32)
+    seconds = time.perf_counter() - start
+    if image.shape[2] != 9:
+        raise InputError(f"the aov integrator gave {image.shape[2]} channels, not 9 (colour, albedo, normal)")
+    return image[:, :, 0:3], image[:, :, 3:6], image[:, :, 6:9], seconds
 
 
 def render_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, seed=0,

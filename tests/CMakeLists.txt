@@ -99,10 +99,16 @@ add_test(NAME temporal_reuse_tool
 add_test(NAME denoise_tool
   COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_denoise.py
           --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/denoise-tests)
+# tools/study's OIDN competitors (Mitsuba 3 + OIDN, trc + OIDN) on a tiny study (tools/test_study_oidn.py).
+add_test(NAME study_oidn
+  COMMAND ${TRC_VENV_TEST} ${TRC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/test_study_oidn.py
+          --trc $<TARGET_FILE:trc> --out ${CMAKE_BINARY_DIR}/study-oidn-tests)
+set_tests_properties(study_oidn PROPERTIES TIMEOUT 300)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
-  report_browser temporal_reuse_tool denoise_tool PROPERTIES SKIP_RETURN_CODE 77)
+  report_browser temporal_reuse_tool denoise_tool study_oidn PROPERTIES SKIP_RETURN_CODE 77)
 # Label "venv": the tests of tools/ in the venv. The sanitizer suite (CMakePresets.json, asan) leaves them out: they test
 # Python tools, whose C++ paths the suite covers already; the release suite runs them.
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick flicker_tool_agrees_with_trc_diff
-  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input report_browser temporal_reuse_tool denoise_tool PROPERTIES LABELS venv)
+  farm_same-pixels farm_kill-worker farm_kill-client farm_bad-input report_browser temporal_reuse_tool denoise_tool study_oidn
+  PROPERTIES LABELS venv)
 set_tests_properties(mitsuba_scene_orientation mitsuba_phong_plugin mitsuba_reference_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -2,8 +2,8 @@
 """The accuracy–time study: every mode and setting of trc against a converged reference, per scene.
 
     tools/study [--quick | --production] [--scenes A.json,B.json] [--out DIR] [--cache-dir DIR] [--trc PATH]
-        [--frames A:B] [--resolution WxH] [--ref-spp N] [--variant V] [--no-mitsuba]
-        [--resume] [--keep-frames] [--dry-run] [--quiet]
+        [--frames A:B] [--resolution WxH] [--ref-spp N] [--reference trc|mitsuba] [--variant V] [--no-mitsuba]
+        [--no-oidn] [--runs PATTERNS] [--resume] [--keep-frames] [--dry-run] [--quiet]
 
 (tools/study is the wrapper that makes the venv and the release build when they are missing,
 then runs this file with .venv/bin/python.) For each scene it renders a reference sequence
@@ -29,6 +29,15 @@ seed; delete --cache-dir after changing trc's pt), then a grid of runs over the 
           tools/mitsuba_phong.py) at spp 1,2,4,...,64 [1,4,16] on every scene the converter takes
           (every shipped scene), plus a Mitsuba reference at --ref-spp (seed 77, cached) that every
           run of the scene is also compared with (column relmse_vs_mitsuba).
+  oidn    the denoisers as competitors, OIDN's RT filter (tools/denoise.py's denoise_image: pyoidn, hdr, CPU,
+          quality high, auxiliaries prefiltered):
+          mitsuba-oidn: Mitsuba 3 pt at the Mitsuba spp [4] with the albedo and shading-normal AOVs
+          (Mitsuba's aov integrator "albedo:albedo,nn:sh_normal" around the same path integrator, one
+          render; the albedo clamped to [0, 1] for OIDN: Mitsuba's albedo AOV is the BSDF's
+          eval_diffuse_reflectance, which for roughconductor, trc's ggx, is the lobe at wo = n times pi,
+          up to ~20), each frame denoised with those auxiliaries; not with --no-mitsuba;
+          trc-oidn: every radiance + interpolated grid run [spp 4] denoised from its frames' albedo and
+          normal layers (docs/usage.md), the run's frames kept until then.
 
 Runs are sequential, with trc's default threads (all cores); a failed run stops the study.
 Per run (one results.csv row): seconds = trc's stats.json total_seconds + seconds_shading_plan
@@ -41,7 +50,11 @@ excluded; later recompiles are included; writing the EXRs is not). relmse = `trc
 flicker and max_jump_test; flip = the per-frame mean of LDR-FLIP (flip_evaluator 1.7,
 evaluate(ref, test, "LDR"), 67 pixels per degree) on the frames clamped to [0, 1] and sRGB-encoded
 as trc's PNG previews (no 8-bit rounding); records = the sum of stats.json records_created
-(0 for pt); peak_rss_mb = stats.json's (empty for Mitsuba).
+(0 for pt); peak_rss_mb = stats.json's (empty for Mitsuba). mitsuba-oidn: seconds = Mitsuba's (as above, the
+AOV render) + OIDN's per frame, after one untimed warm-up render and denoise; trc-oidn: its trc run's seconds (the
+same run's stats.json, copied to its folder; rendered again there when the run's frames are gone) + OIDN's seconds
+on its frames (after one untimed warm-up denoise); column denoise_seconds is OIDN's part. Both are measured like
+every run: trc diff and FLIP on the denoised frames.
 
 Options and defaults:
   --production      the sizes users render: 256 px wide, frames 0:19, errors measured on frames 0:1 and 18:19
@@ -68,8 +81,14 @@ Options and defaults:
                     aspect ratio, e.g. 96x96, flythrough 96x72; --quick 48 px wide)
   --ref-spp N       the references' samples per pixel, trc and Mitsuba (default: 512; --quick 64);
                     the reference's own noise adds to every relMSE, about relMSE(pt 128 spp) / 4 at 512
+  --reference R     trc: relmse against trc pt's reference, Mitsuba's too where it converts (relmse_vs_mitsuba);
+                    mitsuba: against Mitsuba 3 pt's only, no trc reference (default: trc; --production mitsuba)
   --variant V       Mitsuba variant (default: llvm_ad_rgb)
-  --no-mitsuba      no Mitsuba runs or reference (default: off)
+  --no-mitsuba      no Mitsuba runs or reference, so no mitsuba-oidn (default: off)
+  --no-oidn         no OIDN runs: neither mitsuba-oidn nor trc-oidn (default: off)
+  --runs PATTERNS   comma-separated fnmatch patterns of run ids (the runs/ folder names, --dry-run's list: e.g.
+                    radiance-interpolated-spp4, trc-oidn-*, mitsuba-oidn-spp16): only the matching runs are made;
+                    a trc-oidn run without its radiance + interpolated run renders that run itself (default: all)
   --resume          keep the runs --out's results.csv already holds (the same run folder, frames and resolution;
                     their stats.json read back) and make only the others, e.g. sweeps added to a preset; not after
                     changing trc (default: off)
@@ -79,7 +98,8 @@ Options and defaults:
   --quiet           no progress lines on stderr (default: off)
 
 Outputs: DIR/results.csv (one row per run), DIR/summary.md (headline ratios at equal error and
-equal time, the settings on the radiance+interpolated Pareto front, the chosen defaults),
+equal time against radiance off, trc pt, Mitsuba 3 pt, Mitsuba 3 + OIDN and trc + OIDN, then trc + OIDN's against
+trc pt and both Mitsuba families; the settings on the radiance+interpolated Pareto front, the chosen defaults),
 DIR/plots/<scene>-{error,flicker,records,lifespans,sweeps}.png, DIR/runs/<scene>/<run>/.
 Paths given relative are taken from the current folder; the defaults are under the repository
 root. All files are written under a temporary name and renamed.
@@ -95,6 +115,7 @@ _CHILD_ENV = dict(os.environ)
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import csv  # noqa: E402
+import fnmatch  # noqa: E402
 import datetime  # noqa: E402
 import hashlib  # noqa: E402
 import io  # noqa: E402
@@ -110,6 +131,7 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import denoise as dn  # noqa: E402
 import mitsuba_scene as ms  # noqa: E402
 import study_plots as sp  # noqa: E402
 from tool_util import InputError, Parser  # noqa: E402
@@ -157,6 +179,7 @@ QUICK = {
     "sweeps": {"accuracy": [2], "temporal_accuracy": [0.4], "max_lifespan": [5], "temporal_tau": ["band"],
                "sh_order": [8], "sh_order_fixed": [8], "hemisphere": [8], "light_samples": [1]},
     "mitsuba_spp": [1, 4, 16],
+    "mitsuba_oidn_spp": [4], "trc_oidn_spp": [4],
     "scene_frames": {"ghosting": (18, 23)},
 }
 # setting -> (trc option, results.csv column, label)
@@ -173,7 +196,7 @@ SETTINGS = {
 COLUMNS = ["scene", "mode", "temporal", "accuracy", "temporal_accuracy", "max_lifespan", "temporal_tau", "sh_order", "hemisphere",
            "light_samples", "spp", "frames", "seconds", "relmse", "flip", "flicker", "records", "peak_rss_mb",
            "group", "temporal_resolved", "sh_order_policy", "resolution", "relmse_vs_mitsuba", "relmse_ldr", "max_jump",
-           "records_alive_mean", "trc_total_seconds", "seconds_shading_plan", "process_seconds", "run"]
+           "records_alive_mean", "trc_total_seconds", "seconds_shading_plan", "process_seconds", "denoise_seconds", "run"]
 LUM = np.array([0.212671, 0.715160, 0.072169], dtype=np.float64)  # trc's luminance (core/util/math.h)
 NEAR = 1.10  # "near the front": within 10% in error of the best run at equal or lower time
 
@@ -339,6 +362,7 @@ class Scene:
             except ms.InputError as e:
                 self.mitsuba_reason = f"the converter refuses it: {e}"
         self.mitsuba = self.mitsuba_reason is None
+        self.oidn = not args.no_oidn
 
     @property
     def frames_text(self):
@@ -374,6 +398,8 @@ class Run:
         self.scene, self.mode, self.temporal, self.spp, self.group = scene, mode, temporal, spp, group
         self.opts = opts or []
         self.setting, self.value = setting, value
+        self.source = None  # trc-oidn: the radiance + interpolated run whose frames it denoises
+        self.keep_frames = False  # a trc-oidn run denoises this run's frames: they stay until it has
         parts = [mode] + ([temporal] if temporal else []) + [f"spp{spp}"]
         if setting:
             parts.append(f"{setting}{value}")
@@ -389,10 +415,12 @@ class Run:
         """Rough relative cost, for the ETA only."""
         w, h = self.scene.resolution
         k = w * h * len(self.scene.frame_list) / (96 * 96 * 30)
-        if self.mode in ("mitsuba", "pt"):
+        if self.mode in ("mitsuba", "mitsuba-oidn", "pt"):
             k *= len(self.scene.eval_frames) / len(self.scene.frame_list)
-        if self.mode == "mitsuba":
-            return k * (0.33 * self.spp + 1.5)
+        if self.mode in ("mitsuba", "mitsuba-oidn"):
+            return k * (0.33 * self.spp + 1.5 + 2.0 * (self.mode == "mitsuba-oidn"))
+        if self.mode == "trc-oidn":
+            return k * 2.0
         if self.mode == "pt":
             return k * 0.2 * self.spp
         base = {"off": 25.0, "auto": 4.0}.get(self.temporal, 8.0)
@@ -421,8 +449,9 @@ def effective_default(scene, setting, defaults):
     return as_number(defaults.get(opt))
 
 
-def plan(scenes, defaults):
-    """Per scene: (runs, notes), notes being what was not run and why."""
+def plan(scenes, defaults, patterns=None):
+    """Per scene: (runs, notes), notes being what was not run and why; patterns (--runs): keep only the runs whose id
+    matches one of these fnmatch patterns."""
     out = []
     for sc in scenes:
         grid = sc.grid
@@ -459,6 +488,24 @@ def plan(scenes, defaults):
                 runs.append(Run(sc, "mitsuba", "", spp, "mitsuba"))
         else:
             notes.append(f"no Mitsuba runs: {sc.mitsuba_reason}")
+        if sc.oidn:
+            if sc.mitsuba:
+                for spp in grid.get("mitsuba_oidn_spp", grid["mitsuba_spp"]):
+                    runs.append(Run(sc, "mitsuba-oidn", "", spp, "oidn"))
+            sources = {r.spp: r for r in runs if r.group == "grid" and r.mode == "radiance" and r.temporal == "interpolated"}
+            for spp in grid.get("trc_oidn_spp", sorted(sources)):
+                r = Run(sc, "trc-oidn", "interpolated", spp, "oidn")
+                r.source = sources.get(spp) or Run(sc, "radiance", "interpolated", spp, "grid")
+                runs.append(r)
+        else:
+            notes.append("no OIDN runs: --no-oidn")
+        if patterns:
+            keep = [r for r in runs if any(fnmatch.fnmatchcase(r.id, p) for p in patterns)]
+            notes.append(f"--runs: {len(keep)} of the {len(runs)} planned runs")
+            runs = keep
+        for r in runs:
+            if r.source in runs:
+                r.source.keep_frames = True
         out.append((runs, notes))
     return out
 
@@ -527,6 +574,34 @@ def _mitsuba_sequence(args, sc, spp, seed, out):
     return seconds
 
 
+def mitsuba_oidn_sequence(args, sc, spp, seed, out):
+    """Mitsuba 3 + OIDN: renders the measured frames with the albedo and shading-normal AOVs (one render per frame,
+    Mitsuba's aov integrator around the path integrator) and denoises each with denoise.py's OIDN call (albedo
+    clamped to [0, 1], as OIDN requires); writes the denoised out/frame_NNNN.exr. Returns (seconds of convert + load +
+    render + denoise, the denoise part), after an untimed warm-up render and denoise of the first frame."""
+    try:
+        first = sc.eval_frames[0]
+        mi, scene, _ = ms.load_frame(sc.path, first, spp, None, sc.resolution, seed, args.variant, aovs=ms.DENOISER_AOVS)
+        colour, albedo, normal, _ = ms.render_loaded_aovs(mi, scene, spp, seed)  # warm-up, untimed
+        dn.denoise_image(colour, np.clip(albedo, 0.0, 1.0), normal)
+        seconds = denoise_seconds = 0.0
+        for f in sc.eval_frames:
+            start = time.perf_counter()
+            mi, scene, _ = ms.load_frame(sc.path, f, spp, None, sc.resolution, seed, args.variant, aovs=ms.DENOISER_AOVS)
+            colour, albedo, normal, _ = ms.render_loaded_aovs(mi, scene, spp, seed)
+            seconds += time.perf_counter() - start
+            image, d = dn.denoise_image(colour, np.clip(albedo, 0.0, 1.0), normal)
+            seconds += d
+            denoise_seconds += d
+            ms.write_exr(frame_path(out, f), image)
+        return seconds, denoise_seconds
+    except ms.InputError:
+        raise
+    except Exception as e:  # Mitsuba/Dr.Jit/OIDN raise RuntimeError and friends
+        raise RunError(f"Mitsuba + OIDN of {sc.path} (frames {sc.frames_text}, {sc.res_text}, {spp} spp, seed {seed}, "
+                       f"variant {args.variant}) failed: {type(e).__name__}: {e}")
+
+
 def mitsuba_reference(args, sc, spp, seed):
     folder = os.path.join(args.cache_dir, sc.name, ref_key(sc, "mitsuba-pt", spp, seed, args.variant))
     if complete(folder, sc):
@@ -593,6 +668,72 @@ def run_dir(args, run):
     return os.path.join(args.out, "runs", run.scene.name, run.id)
 
 
+def trc_command(args, run, out):
+    sc = run.scene
+    cmd = [args.trc, "render", sc.path, "--quiet", "--out", out, "--mode", run.mode, "--spp", str(run.spp),
+           "--frames", sc.frames_text, "--resolution", sc.res_text]
+    if run.mode != "pt":
+        cmd += ["--temporal", run.temporal]
+    return cmd + run.opts
+
+
+def trc_row(run, stats, row):
+    """The row's trc columns from the run's stats.json."""
+    s = stats["settings"]
+    # total_seconds leaves out the shading plan (the BRDF SH tables, built before the first frame): added here
+    row["trc_total_seconds"] = stats["total_seconds"]
+    row["seconds_shading_plan"] = stats.get("seconds_shading_plan", 0.0)
+    row["seconds"] = row["trc_total_seconds"] + row["seconds_shading_plan"]
+    row["peak_rss_mb"] = stats.get("peak_rss_mb")
+    row["records"] = sum(f.get("records_created", 0) for f in stats["frames"])
+    if run.mode != "pt":
+        t = stats.get("temporal", {})
+        # --max-lifespan auto as the run resolved it (stats.json's temporal block)
+        row.update(accuracy=s.get("accuracy"), temporal_accuracy=round(s["temporal_accuracy"], 6),
+                   max_lifespan=t.get("max_lifespan", s.get("max_lifespan")), hemisphere=s.get("hemisphere"), light_samples=s.get("light_samples"))
+        if run.mode == "radiance":
+            row.update(sh_order=s.get("sh_order"), sh_order_policy=s.get("sh_order_policy"), temporal_tau=s.get("temporal_tau"))
+        row["temporal_resolved"] = t.get("mode", run.temporal) + (" (never expire)" if t.get("never_expire") else "")
+        row["records_alive_mean"] = float(np.mean([f.get("records_alive", 0) for f in stats["frames"]]))
+
+
+def delete_frames(folder):
+    for name in os.listdir(folder):
+        if name.startswith("frame_") and (name.endswith(".exr") or name.endswith(".png")):
+            os.remove(os.path.join(folder, name))
+
+
+def trc_oidn(args, run, out, row):
+    """trc + OIDN: denoises the frames of run.source (rendered again into out/trc when they are gone, e.g. after
+    --resume or --runs without it) with denoise.py, albedo and normal layers; the row has the source's trc columns and
+    seconds = trc's + the denoise seconds (the measured frames' denoise time, per sequence). Returns the stats."""
+    sc, src = run.scene, run.source
+    src_dir = run_dir(args, src)
+    if not (os.path.isfile(os.path.join(src_dir, "stats.json")) and all(
+            os.path.isfile(frame_path(src_dir, f)) for f in sc.eval_frames)):
+        src_dir = os.path.join(out, "trc")
+        run_command(trc_command(args, src, src_dir))
+    stats = json.load(open(os.path.join(src_dir, "stats.json")))
+    write_atomic(os.path.join(out, "stats.json"), json.dumps(stats) + "\n")
+    srun = Run(sc, "radiance", src.temporal, src.spp, "oidn")
+    trc_row(srun, stats, row)
+    paths = [frame_path(src_dir, f) for f in sc.eval_frames]
+    try:
+        for path in paths:
+            dn.check_channels(path, True)
+        dn.denoise_image(dn.stack(dn.read_channels(paths[0]), dn.COLOUR))  # warm-up, untimed (library load)
+        seconds = dn.denoise_frames(paths, out, png=False)
+    except dn.InputError as e:
+        raise RunError(f"OIDN of {src_dir} failed: {e}")
+    row["denoise_seconds"] = sum(seconds) * len(sc.frame_list) / len(sc.eval_frames)
+    row["seconds"] += row["denoise_seconds"]
+    if src_dir == os.path.join(out, "trc"):
+        shutil.rmtree(src_dir)
+    elif not args.keep_frames:
+        delete_frames(src_dir)  # kept for this run (Run.keep_frames)
+    return stats
+
+
 def execute(args, run, ref_dir, refs, mi_ref_dir):
     """Runs one study run; returns (row, stats or None)."""
     sc = run.scene
@@ -607,6 +748,11 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
     scale = len(sc.frame_list) / len(sc.eval_frames)  # pt and Mitsuba: the measured frames' time, per sequence
     if run.mode == "mitsuba":
         row["seconds"] = mitsuba_sequence(args, sc, run.spp, 0, out) * scale
+    elif run.mode == "mitsuba-oidn":
+        seconds, denoise_seconds = mitsuba_oidn_sequence(args, sc, run.spp, 0, out)
+        row["seconds"], row["denoise_seconds"] = seconds * scale, denoise_seconds * scale
+    elif run.mode == "trc-oidn":
+        stats = trc_oidn(args, run, out, row)
     elif run.mode == "pt" and sc.eval_only:
         parts = trc_frames(args, sc, out, run.spp, 0)
         row["trc_total_seconds"] = sum(st["total_seconds"] for st in parts) * scale
@@ -615,28 +761,9 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
         row["peak_rss_mb"] = max(st.get("peak_rss_mb", 0) for st in parts)
         row["records"] = 0
     else:
-        cmd = [args.trc, "render", sc.path, "--quiet", "--out", out, "--mode", run.mode, "--spp", str(run.spp),
-               "--frames", sc.frames_text, "--resolution", sc.res_text]
-        if run.mode != "pt":
-            cmd += ["--temporal", run.temporal]
-        run_command(cmd + run.opts)
+        run_command(trc_command(args, run, out))
         stats = json.load(open(os.path.join(out, "stats.json")))
-        s = stats["settings"]
-        # total_seconds leaves out the shading plan (the BRDF SH tables, built before the first frame): added here
-        row["trc_total_seconds"] = stats["total_seconds"]
-        row["seconds_shading_plan"] = stats.get("seconds_shading_plan", 0.0)
-        row["seconds"] = row["trc_total_seconds"] + row["seconds_shading_plan"]
-        row["peak_rss_mb"] = stats.get("peak_rss_mb")
-        row["records"] = sum(f.get("records_created", 0) for f in stats["frames"])
-        if run.mode != "pt":
-            t = stats.get("temporal", {})
-            # --max-lifespan auto as the run resolved it (stats.json's temporal block)
-            row.update(accuracy=s.get("accuracy"), temporal_accuracy=round(s["temporal_accuracy"], 6),
-                       max_lifespan=t.get("max_lifespan", s.get("max_lifespan")), hemisphere=s.get("hemisphere"), light_samples=s.get("light_samples"))
-            if run.mode == "radiance":
-                row.update(sh_order=s.get("sh_order"), sh_order_policy=s.get("sh_order_policy"), temporal_tau=s.get("temporal_tau"))
-            row["temporal_resolved"] = t.get("mode", run.temporal) + (" (never expire)" if t.get("never_expire") else "")
-            row["records_alive_mean"] = float(np.mean([f.get("records_alive", 0) for f in stats["frames"]]))
+        trc_row(run, stats, row)
     row["process_seconds"] = time.perf_counter() - start
     d = eval_diff(args, sc, out, ref_dir)
     write_atomic(os.path.join(out, "diff.json"), json.dumps(d) + "\n")
@@ -644,10 +771,8 @@ def execute(args, run, ref_dir, refs, mi_ref_dir):
     if mi_ref_dir:
         row["relmse_vs_mitsuba"] = eval_diff(args, sc, out, mi_ref_dir)["mean_relmse"]
     row["flip"], row["relmse_ldr"] = image_metrics(out, refs, sc.eval_frames)
-    if not args.keep_frames:
-        for name in os.listdir(out):
-            if name.startswith("frame_") and (name.endswith(".exr") or name.endswith(".png")):
-                os.remove(os.path.join(out, name))
+    if not args.keep_frames and not run.keep_frames:
+        delete_frames(out)
     return row, stats
 
 
@@ -744,7 +869,7 @@ def headline_lines(cached, competitors, headline_spp, key="relmse"):
                     fr = f"{f_eq / c['flicker']:.2f}"
                 else:
                     fr = f"{'≥' if side == 'fastest' else '≤'} {bound / c['flicker']:.2f} (beyond the sampled range)"
-            label = f"{c['mode']} {c['temporal']} spp {c['spp']}"
+            label = f"{c['mode']} {c['temporal']} spp {c['spp']}".replace("trc-oidn interpolated", "trc + OIDN (interpolated)")
             if c["spp"] == headline_spp:
                 label = f"**{label}**"
             lines.append(f"| {label} | {fmt_num(c['seconds'])} | {fmt_num(c[key])} | {fmt_num(c['flicker'])} | "
@@ -847,8 +972,14 @@ def scene_summary(sc, rows, notes, grid, defaults, refs):
     comps = [("radiance off", fam_rows(rows, "radiance", "off")), ("trc pt", pt)]
     if sc.mitsuba:
         comps.append(("Mitsuba 3 pt", fam_rows(rows, "mitsuba")))
+    mi_oidn, trc_oidn = fam_rows(rows, "mitsuba-oidn"), sorted(fam_rows(rows, "trc-oidn", "interpolated"), key=lambda r: r["spp"])
+    if mi_oidn:
+        comps.append(("Mitsuba 3 + OIDN", mi_oidn))
+    if trc_oidn:
+        comps.append(("trc + OIDN", trc_oidn))
     L.append("### Headline: radiance + interpolated (default settings) against per-frame caching, trc pt"
-             + (", Mitsuba 3 pt" if sc.mitsuba else ""))
+             + (", Mitsuba 3 pt" if sc.mitsuba else "") + (", Mitsuba 3 + OIDN" if mi_oidn else "")
+             + (", trc + OIDN" if trc_oidn else ""))
     L.append("")
     L.append("Equal error: the competitor's time at the cached run's relMSE on its Pareto front (log–log linear "
              "between the bracketing runs), speed-up = their time / cached time. Equal time: their relMSE at the cached "
@@ -858,6 +989,14 @@ def scene_summary(sc, rows, notes, grid, defaults, refs):
     L += headline_lines(cached, comps, grid["sweep_spp"])
     L += ["", "The same in FLIP (equal FLIP instead of equal relMSE):", ""]
     L += headline_lines(cached, comps, grid["sweep_spp"], "flip")
+    if trc_oidn:
+        oidn_comps = [c for c in comps if c[0] in ("Mitsuba 3 + OIDN", "Mitsuba 3 pt", "trc pt")]
+        L += ["", "### trc + OIDN (radiance + interpolated, default settings, denoised with OIDN from trc's albedo and normal "
+              "layers) against " + ", ".join(c[0] for c in oidn_comps), "",
+              "The same ratios, the trc + OIDN runs in place of the cached runs (seconds: trc's + OIDN's):", ""]
+        L += headline_lines(trc_oidn, oidn_comps, grid["sweep_spp"])
+        L += ["", "The same in FLIP:", ""]
+        L += headline_lines(trc_oidn, oidn_comps, grid["sweep_spp"], "flip")
     L += speed_lines(pt, fam_rows(rows, "mitsuba"), len(sc.frame_list))
     auto = sorted(fam_rows(rows, "radiance", "auto"), key=lambda r: r["spp"])
     if auto:
@@ -1001,8 +1140,13 @@ def build_parser():
                                     "--quick 0:5, ghosting 18:23)")
     p.add_argument("--resolution", help="WxH for every scene (default: 96 px wide at the camera's aspect; --quick 48)")
     p.add_argument("--ref-spp", type=int, help="references' spp, trc and Mitsuba (default: 512; --quick 64)")
+    p.add_argument("--reference", choices=("trc", "mitsuba"), help="what every relmse is measured against: trc pt (and "
+                   "Mitsuba 3 too, column relmse_vs_mitsuba) or Mitsuba 3 pt alone (default: trc; --production mitsuba)")
     p.add_argument("--variant", default=ms.DEFAULT_VARIANT, help="Mitsuba variant (default: %(default)s)")
-    p.add_argument("--no-mitsuba", action="store_true", help="no Mitsuba runs or references (default: off)")
+    p.add_argument("--no-mitsuba", action="store_true", help="no Mitsuba runs or references, so no Mitsuba + OIDN (default: off)")
+    p.add_argument("--no-oidn", action="store_true", help="no OIDN runs: neither Mitsuba + OIDN nor trc + OIDN (default: off)")
+    p.add_argument("--runs", help="comma-separated fnmatch patterns of run ids (as --dry-run and runs/ name them, e.g. "
+                                  "'mitsuba-oidn-*,radiance-interpolated-spp4'): make only the matching runs (default: all)")
     p.add_argument("--keep-frames", action="store_true", help="keep the runs' EXR/PNG frames (default: off)")
     p.add_argument("--resume", action="store_true", help="keep the runs --out's results.csv already has (same run folder), "
                                                         "make only the others (default: off)")
@@ -1018,6 +1162,10 @@ def setup(args):
     if args.production and args.no_mitsuba:
         raise InputError("--production and --no-mitsuba: the production preset's reference is Mitsuba's")
     args.grid = dict(QUICK if args.quick else PRODUCTION if args.production else FULL)
+    if args.reference:
+        if args.reference == "mitsuba" and args.no_mitsuba:
+            raise InputError("--reference mitsuba and --no-mitsuba: choose one")
+        args.grid["reference"] = args.reference
     if args.ref_spp is not None:
         if args.ref_spp < 1:
             raise InputError(f"--ref-spp: must be >= 1, got {args.ref_spp}")
@@ -1046,6 +1194,9 @@ def setup(args):
     large = args.grid.get("large")
     if large and not args.resolution and any(os.path.abspath(s) == os.path.join(ROOT, large["scene"]) for s in resolved):
         scenes.append(Scene(os.path.join(ROOT, large["scene"]), args, args.grid, args.trc, large))
+    refused = [sc for sc in scenes if args.grid.get("reference") == "mitsuba" and not sc.mitsuba]
+    if refused:
+        raise InputError(f"--reference mitsuba: {refused[0].path}: {refused[0].mitsuba_reason}")
     if len({sc.name for sc in scenes}) != len(scenes):
         raise InputError("--scenes: two scenes share a file name; the study names its outputs by it")
     if any(sc.mitsuba for sc in scenes):
@@ -1056,6 +1207,11 @@ def setup(args):
                                  f"(available: {', '.join(mitsuba.variants())})")
         except ImportError as e:
             raise InputError(f"mitsuba: cannot import it ({e}); run ./setup.sh or pass --no-mitsuba")
+    if not args.no_oidn:
+        try:
+            import pyoidn  # noqa: F401
+        except ImportError as e:
+            raise InputError(f"pyoidn: cannot import it ({e}); run ./setup.sh or pass --no-oidn")
     return scenes, defaults
 
 
@@ -1067,7 +1223,7 @@ def main(argv=None):
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
     args.defaults = defaults
-    planned = plan(scenes, defaults)
+    planned = plan(scenes, defaults, [p for p in (args.runs or "").split(",") if p])
     total = sum(len(r) for r, _ in planned) + sum(len(references(sc)) for sc in scenes)
     if args.dry_run:
         import signal
@@ -1076,7 +1232,7 @@ def main(argv=None):
             print(f"{sc.name}: frames {sc.frames_text}, {sc.res_text}, measured on {sc.eval_text}, references "
                   + " and ".join(references(sc)) + f" pt {sc.grid['ref_spp']} spp")
             for r in runs:
-                print(f"  {r.group:24s} {r.describe()}")
+                print(f"  {r.group:24s} {r.describe()}" + (f" (denoises {r.source.id})" if r.source else ""))
             for n in notes:
                 print(f"  note: {n}")
         print(f"{total} runs (references included)")
@@ -1091,7 +1247,7 @@ def main(argv=None):
 def references(sc):
     """The references a scene's runs are measured against, the first being the one every relmse column uses."""
     if sc.grid.get("reference") == "mitsuba":
-        return ["mitsuba"]
+        return ["mitsuba"]  # --production, --reference mitsuba
     return ["trc"] + (["mitsuba"] if sc.mitsuba else [])
 
 
@@ -1160,7 +1316,7 @@ def study(args, scenes, defaults, planned, total):
         scene_rows, stats_by_id = [], {}
         for run in runs:
             row, stats = earlier.get(os.path.relpath(run_dir(args, run), args.out), (None, None))
-            if (row is None or (stats is None and run.mode != "mitsuba") or row["frames"] != sc.frames_text
+            if (row is None or (stats is None and run.mode not in ("mitsuba", "mitsuba-oidn")) or row["frames"] != sc.frames_text
                     or row["resolution"] != sc.res_text):
                 row, stats = execute(args, run, ref_dir, refs, mi_ref)
             rows.append(row)
@@ -1169,6 +1325,9 @@ def study(args, scenes, defaults, planned, total):
             write_csv(os.path.join(args.out, "results.csv"), rows)
             progress(f"{sc.name}: {run.describe()}: {row['seconds']:.2f} s, relMSE {row['relmse']:.3g}, "
                      f"flicker {row['flicker']:.3g}", run.cost())
+        for run in runs:
+            if run.keep_frames and not args.keep_frames and os.path.isdir(run_dir(args, run)):
+                delete_frames(run_dir(args, run))  # kept for a trc-oidn run that --resume did not make again
         plots(args, sc, scene_rows, stats_by_id)
         lines, status = scene_summary(sc, scene_rows, notes, sc.grid, defaults,
                                       (ref_dir, ref_cached, mi_ref, mi_cached, ref_vs_mi))

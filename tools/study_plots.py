@@ -15,10 +15,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 TEMPORALS = ("off", "lifespan", "extrapolated", "interpolated", "auto")
 
-# One colour per mode family: (mode, temporal); pt and Mitsuba have no temporal mode.
+# One colour per mode family: (mode, temporal); pt and Mitsuba (+ OIDN) have no temporal mode.
 COLOURS = {
     ("pt", ""): "black",
     ("mitsuba", ""): "tab:brown",
+    ("mitsuba-oidn", ""): "goldenrod",
+    ("trc-oidn", "interpolated"): "magenta",
     ("diffuse", "off"): "tab:blue",
     ("diffuse", "lifespan"): "tab:cyan",
     ("diffuse", "extrapolated"): "tab:olive",
@@ -30,7 +32,7 @@ COLOURS = {
     ("radiance", "auto"): "tab:gray",
     ("diffuse", "auto"): "darkseagreen",
 }
-MARKERS = {"pt": "o", "mitsuba": "D", "diffuse": "s", "radiance": "^"}
+MARKERS = {"pt": "o", "mitsuba": "D", "diffuse": "s", "radiance": "^", "mitsuba-oidn": "P", "trc-oidn": "*"}
 
 
 def family(row):
@@ -44,6 +46,10 @@ def family_label(fam):
         return "trc pt"
     if mode == "mitsuba":
         return "Mitsuba 3 pt"
+    if mode == "mitsuba-oidn":
+        return "Mitsuba 3 + OIDN"
+    if mode == "trc-oidn":
+        return f"trc + OIDN ({temporal})"
     return f"{mode} {temporal}"
 
 
@@ -93,11 +99,11 @@ def metric_vs_time(rows, key, ylabel, title, path):
             ax.scatter([r["seconds"] for r in sweep], [r[key] for r in sweep], facecolors="none", edgecolors=colour,
                        marker=marker, s=28, zorder=3, linewidths=0.9)
         front = pareto_front([(r["seconds"], r[key]) for r in pts])
-        ls = "--" if fam[0] == "diffuse" else (":" if fam[0] == "mitsuba" else "-")
+        ls = {"diffuse": "--", "mitsuba": ":", "mitsuba-oidn": "-."}.get(fam[0], "-")
         ax.step([p[0] for p in front], [p[1] for p in front], where="post", color=colour, linestyle=ls, linewidth=1.3,
                 label=f"{family_label(fam)} ({len(pts)})", zorder=2)
         for r in grid:
-            if fam[0] in ("pt", "mitsuba") or fam == ("radiance", "interpolated"):
+            if fam[0] in ("pt", "mitsuba", "mitsuba-oidn", "trc-oidn") or fam == ("radiance", "interpolated"):
                 ax.annotate(str(r["spp"]), (r["seconds"], r[key]), textcoords="offset points", xytext=(3, 3), fontsize=6,
                             color=colour)
     ax.set_xscale("log")

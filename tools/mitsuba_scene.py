@@ -377,21 +377,11 @@ def sensor_dict(mi, scene, frame, spp, width, height, seed):
                      "component_format": "float32", "rfilter": {"type": "box"}}}
 
 
-# The AOVs a denoiser takes (OIDN's albedo and normal): Mitsuba's aov integrator around the path integrator, which
-# renders the colour and, at the first hit of the same camera rays, the BSDF's eval_diffuse_reflectance and the
-# world-space shading normal (not turned toward the camera; 0 where the ray leaves the scene).
-DENOISER_AOVS = "albedo:albedo,nn:sh_normal"
-
-
-def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir, aovs=None):
-    """Mitsuba scene dict of one frame of a (checked) trc scene; meshes go to mesh_dir as PLY. aovs (e.g.
-    DENOISER_AOVS): the path integrator inside Mitsuba's aov integrator with those AOVs."""
+def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir):
+    """Mitsuba scene dict of one frame of a (checked) trc scene; meshes go to mesh_dir as PLY."""
     scene_dir = os.path.dirname(os.path.abspath(scene_path))
-    integrator = {"type": "path", "max_depth": int(bounces) + 2}
-    if aovs:
-        integrator = {"type": "aov", "aovs": aovs, "integrator": integrator}
     out = {"type": "scene",
-           "integrator": integrator,
+           "integrator": {"type": "path", "max_depth": int(bounces) + 2},
            "sensor": sensor_dict(mi, scene, frame, spp, width, height, seed)}
     materials = scene.get("materials", {})
     for i, obj in enumerate(scene.get("objects", [])):
@@ -416,11 +406,11 @@ def resolve_settings(scene, scene_path, frame, spp, bounces, resolution):
 
 
 def load_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, seed=0,
-               variant=DEFAULT_VARIANT, xml=None, aovs=None):
+               variant=DEFAULT_VARIANT, xml=None):
     """Load one frame of a trc scene into Mitsuba: returns (mi module, mi.Scene, spp).
 
     spp, bounces and resolution default to the scene's; xml, if given, is a path for
-    the scene as Mitsuba XML (its PLY meshes then stay in <xml stem>-meshes/); aovs: see convert."""
+    the scene as Mitsuba XML (its PLY meshes then stay in <xml stem>-meshes/)."""
     scene = load_scene(scene_path)
     check_supported(scene, scene_path)
     spp, bounces, (width, height) = resolve_settings(scene, scene_path, frame, spp, bounces, resolution)
@@ -431,7 +421,7 @@ def load_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, see
             mesh_dir = os.path.splitext(os.path.abspath(xml))[0] + "-meshes"
             os.makedirs(mesh_dir, exist_ok=True)
         try:
-            d = convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir, aovs)
+            d = convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir)
         except (KeyError, TypeError, ValueError, IndexError) as e:
             raise InputError(f"{scene_path}: malformed scene ({type(e).__name__}: {e}); "
                              "`trc info` names the problem")
@@ -447,14 +437,29 @@ def render_loaded(mi, mi_scene, spp, seed):
     return image, time.perf_counter() - start
 
 
+# The AOVs a denoiser takes (OIDN's albedo and normal), from Mitsuba's aov integrator: at the first hit of the camera
+# rays, the BSDF's eval_diffuse_reflectance and the world-space shading normal (not turned toward the camera; 0 where
+# the ray leaves the scene).
+DENOISER_AOVS = "albedo:albedo,nn:sh_normal"
+_aov_integrators = {}
+
+
 def render_loaded_aovs(mi, mi_scene, spp, seed):
-    """Render a scene loaded with aovs=DENOISER_AOVS: (colour, albedo, normal, seconds), each float32 (h, w, 3)."""
+    """Render a loaded scene and its denoiser AOVs: (colour, albedo, normal, seconds), each float32 (h, w, 3).
+
+    Two renders at the same spp and seed: the scene's path integrator, then the aov integrator alone (primary rays
+    only). On 2 cores this takes about the plain render's time plus 10-20%; the aov integrator wrapped around the path
+    integrator, one render, took twice the plain render's time (glossy-spheres, 128x128, 16 spp)."""
     start = time.perf_counter()
-    image = np.array(mi.render(mi_scene, spp=spp, seed=seed), dtype=np.float32)
+    colour = np.array(mi.render(mi_scene, spp=spp, seed=seed), dtype=np.float32)[:, :, :3]
+    integrator = _aov_integrators.get(mi.variant())
+    if integrator is None:
+        integrator = _aov_integrators[mi.variant()] = mi.load_dict({"type": "aov", "aovs": DENOISER_AOVS})
+    aovs = np.array(mi.render(mi_scene, integrator=integrator, spp=spp, seed=seed), dtype=np.float32)
     seconds = time.perf_counter() - start
-    if image.shape[2] != 9:
-        raise InputError(f"the aov integrator gave {image.shape[2]} channels, not 9 (colour, albedo, normal)")
-    return image[:, :, 0:3], image[:, :, 3:6], image[:, :, 6:9], seconds
+    if aovs.shape[2] != 6:
+        raise InputError(f"the aov integrator gave {aovs.shape[2]} channels, not 6 (albedo, normal)")
+    return colour, aovs[:, :, 0:3], aovs[:, :, 3:6], seconds
 
 
 def render_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, seed=0,

@@ -31,11 +31,12 @@ seed; delete --cache-dir after changing trc's pt), then a grid of runs over the 
           run of the scene is also compared with (column relmse_vs_mitsuba).
   oidn    the denoisers as competitors, OIDN's RT filter (tools/denoise.py's denoise_image: pyoidn, hdr, CPU,
           quality high, auxiliaries prefiltered):
-          mitsuba-oidn: Mitsuba 3 pt at the Mitsuba spp [4] with the albedo and shading-normal AOVs
-          (Mitsuba's aov integrator "albedo:albedo,nn:sh_normal" around the same path integrator, one
-          render; the albedo clamped to [0, 1] for OIDN: Mitsuba's albedo AOV is the BSDF's
-          eval_diffuse_reflectance, which for roughconductor, trc's ggx, is the lobe at wo = n times pi,
-          up to ~20), each frame denoised with those auxiliaries; not with --no-mitsuba;
+          mitsuba-oidn: Mitsuba 3 pt at the Mitsuba spp [4] and the albedo and shading-normal AOVs
+          (Mitsuba's aov integrator "albedo:albedo,nn:sh_normal" alone, a second render at the same spp
+          and seed: half the time of the aov integrator around the path integrator); the albedo clamped
+          to [0, 1] for OIDN (Mitsuba's albedo AOV is the BSDF's eval_diffuse_reflectance, which for
+          roughconductor, trc's ggx, is the lobe at wo = n times pi, up to ~20); each frame denoised
+          with those auxiliaries; not with --no-mitsuba;
           trc-oidn: every radiance + interpolated grid run [spp 4] denoised from its frames' albedo and
           normal layers (docs/usage.md), the run's frames kept until then.
 
@@ -575,19 +576,20 @@ def _mitsuba_sequence(args, sc, spp, seed, out):
 
 
 def mitsuba_oidn_sequence(args, sc, spp, seed, out):
-    """Mitsuba 3 + OIDN: renders the measured frames with the albedo and shading-normal AOVs (one render per frame,
-    Mitsuba's aov integrator around the path integrator) and denoises each with denoise.py's OIDN call (albedo
-    clamped to [0, 1], as OIDN requires); writes the denoised out/frame_NNNN.exr. Returns (seconds of convert + load +
-    render + denoise, the denoise part), after an untimed warm-up render and denoise of the first frame."""
+    """Mitsuba 3 + OIDN: renders the measured frames and their albedo and shading-normal AOVs
+    (ms.render_loaded_aovs: the path integrator, then Mitsuba's aov integrator alone, same spp and seed) and denoises
+    each with denoise.py's OIDN call (albedo clamped to [0, 1], as OIDN requires); writes the denoised
+    out/frame_NNNN.exr. Returns (seconds of convert + load + render + AOVs + denoise, the denoise part), after an
+    untimed warm-up render and denoise of the first frame."""
     try:
         first = sc.eval_frames[0]
-        mi, scene, _ = ms.load_frame(sc.path, first, spp, None, sc.resolution, seed, args.variant, aovs=ms.DENOISER_AOVS)
+        mi, scene, _ = ms.load_frame(sc.path, first, spp, None, sc.resolution, seed, args.variant)
         colour, albedo, normal, _ = ms.render_loaded_aovs(mi, scene, spp, seed)  # warm-up, untimed
         dn.denoise_image(colour, np.clip(albedo, 0.0, 1.0), normal)
         seconds = denoise_seconds = 0.0
         for f in sc.eval_frames:
             start = time.perf_counter()
-            mi, scene, _ = ms.load_frame(sc.path, f, spp, None, sc.resolution, seed, args.variant, aovs=ms.DENOISER_AOVS)
+            mi, scene, _ = ms.load_frame(sc.path, f, spp, None, sc.resolution, seed, args.variant)
             colour, albedo, normal, _ = ms.render_loaded_aovs(mi, scene, spp, seed)
             seconds += time.perf_counter() - start
             image, d = dn.denoise_image(colour, np.clip(albedo, 0.0, 1.0), normal)

@@ -1349,7 +1349,7 @@ def write_summary(args, scenes, summaries, statuses, defaults, started, t0, load
          + (f"took {fmt_duration(elapsed)}" if final else f"in progress ({len(summaries)} of {len(scenes)} scenes)")
          + f"; {os.cpu_count()} cores, load average {load0[0]:.2f} at the start, {os.getloadavg()[0]:.2f} at the end; "
          f"trc `{args.trc}`.", "",
-         "relMSE: `trc diff`'s per-frame mean against the reference each scene names (trc pt; Mitsuba 3 with --production), "
+         "relMSE: `trc diff`'s per-frame mean against the reference each scene names (trc pt; Mitsuba 3 with --production or --reference mitsuba), "
          "over the frames it names; flicker: `trc diff`'s temporal error; "
          "seconds: the whole sequence (trc: stats.json total_seconds + seconds_shading_plan; Mitsuba: conversion + "
          "load + render of every frame after one untimed warm-up render); FLIP: LDR-FLIP (flip_evaluator 1.7, 67 pixels "

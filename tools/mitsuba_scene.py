@@ -437,6 +437,31 @@ def render_loaded(mi, mi_scene, spp, seed):
     return image, time.perf_counter() - start
 
 
+# The AOVs a denoiser takes (OIDN's albedo and normal), from Mitsuba's aov integrator: at the first hit of the camera
+# rays, the BSDF's eval_diffuse_reflectance and the world-space shading normal (not turned toward the camera; 0 where
+# the ray leaves the scene).
+DENOISER_AOVS = "albedo:albedo,nn:sh_normal"
+_aov_integrators = {}
+
+
+def render_loaded_aovs(mi, mi_scene, spp, seed):
+    """Render a loaded scene and its denoiser AOVs: (colour, albedo, normal, seconds), each float32 (h, w, 3).
+
+    Two renders at the same spp and seed: the scene's path integrator, then the aov integrator alone (primary rays
+    only). On 2 cores this takes about the plain render's time plus 10-20%; the aov integrator wrapped around the path
+    integrator, one render, took twice the plain render's time (glossy-spheres, 128x128, 16 spp)."""
+    start = time.perf_counter()
+    colour = np.array(mi.render(mi_scene, spp=spp, seed=seed), dtype=np.float32)[:, :, :3]
+    integrator = _aov_integrators.get(mi.variant())
+    if integrator is None:
+        integrator = _aov_integrators[mi.variant()] = mi.load_dict({"type": "aov", "aovs": DENOISER_AOVS})
+    aovs = np.array(mi.render(mi_scene, integrator=integrator, spp=spp, seed=seed), dtype=np.float32)
+    seconds = time.perf_counter() - start
+    if aovs.shape[2] != 6:
+        raise InputError(f"the aov integrator gave {aovs.shape[2]} channels, not 6 (albedo, normal)")
+    return colour, aovs[:, :, 0:3], aovs[:, :, 3:6], seconds
+
+
 def render_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, seed=0,
                  variant=DEFAULT_VARIANT, xml=None):
     """Render one frame with Mitsuba 3: (float32 (h, w, 3) image, render seconds incl. loading)."""

@@ -50,16 +50,46 @@ StratumUpdate stratumUpdate(const GatherTrace &born, const Frame &frame, const P
     return reshade ? StratumUpdate::Reshade : StratumUpdate::Keep;
 }
 
-GatherTrace UpdatedGather::applied(const GatherTrace &born) const {
-    GatherTrace g = born;
+namespace {
+
+bool sameHit(const Hit &a, const Hit &b) {
+    return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim;
+}
+
+} // namespace
+
+uint8_t changedFields(const GatherTrace &a, size_t j, const GatherTrace &b, size_t i) {
+    const uint8_t fields = uint8_t((a.strata.radiance[j] != b.strata.radiance[i]).any() ? kRadiance : 0) |
+                           uint8_t(a.strata.distance[j] != b.strata.distance[i] ? kDistance : 0) | uint8_t(sameHit(a.hits[j], b.hits[i]) ? 0 : kHit) |
+                           uint8_t((a.direct[j] != b.direct[i]).any() ? kDirect : 0) |
+                           uint8_t((a.directTraced[j] != b.directTraced[i]).any() ? kDirectTraced : 0);
+    const bool reshaded = fields == (kRadiance | kDirect) &&
+                          (reshadedRadiance(a.strata.radiance[j], a.direct[j], b.direct[i]) == b.strata.radiance[i]).all();
+    return reshaded ? uint8_t(kReshaded) : fields;
+}
+
+std::vector<TraceChange> UpdatedGather::applyTo(GatherTrace &g) const {
+    std::vector<TraceChange> out;
+    GatherTrace before; // one stratum of g as it was, for its changed fields
+    before.strata = HemisphereStrata(1, 1, g.strata.kind);
+    before.hits.resize(1);
+    before.direct.resize(1);
+    before.directTraced.resize(1);
     for (const StratumChange &c : changes) {
-        g.strata.radiance[c.index] = c.now.radiance;
-        g.strata.distance[c.index] = c.now.distance;
-        g.hits[c.index] = c.now.hit;
-        g.direct[c.index] = c.now.direct;
-        if (c.retraced) g.directTraced[c.index] = c.now.direct;
+        const size_t i = c.index;
+        before.strata.radiance[0] = g.strata.radiance[i];
+        before.strata.distance[0] = g.strata.distance[i];
+        before.hits[0] = g.hits[i];
+        before.direct[0] = g.direct[i];
+        before.directTraced[0] = g.directTraced[i];
+        g.strata.radiance[i] = c.now.radiance;
+        g.strata.distance[i] = c.now.distance;
+        g.hits[i] = c.now.hit;
+        g.direct[i] = c.now.direct;
+        if (c.retraced) g.directTraced[i] = c.now.direct;
+        if (const uint8_t fields = changedFields(before, 0, g, i)) out.push_back({uint32_t(i), fields});
     }
-    return g;
+    return out;
 }
 
 UpdatedGather updateGather(const GatherContext &g, const ChangeSources &sources, const GatherTrace &born, const RecordPlacement &at, const Frame &frame, int s,

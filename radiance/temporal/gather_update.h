@@ -30,6 +30,20 @@ struct StratumChange {
 /// D' (the same light samples at a later frame), at least 0.
 inline Color3f reshadedRadiance(const Color3f &L, const Color3f &D, const Color3f &now) { return (L - D + now).max(0.0f); }
 
+/// Which fields of a stratum an update changed, as the records journal writes them (radiance/temporal/journal.cpp).
+/// kReshaded: its direct light alone changed and its radiance is reshadedRadiance of the old (recomputed on reading, the
+/// same arithmetic, so bit for bit).
+enum TraceField : uint8_t { kRadiance = 1, kDistance = 2, kHit = 4, kDirect = 8, kDirectTraced = 16, kReshaded = 32 };
+
+/// A stratum an update changed: its index and its TraceField bits.
+struct TraceChange {
+    uint32_t index = 0;
+    uint8_t fields = 0;
+};
+
+/// The TraceField bits of stratum i of gather b against the same stratum j of gather a (0: the same).
+uint8_t changedFields(const GatherTrace &a, size_t j, const GatherTrace &b, size_t i);
+
 /// A followed gather brought from frame s to frame t: the strata that changed (the others are as at s).
 struct UpdatedGather {
     std::vector<StratumChange> changes; ///< in stratum order
@@ -39,8 +53,9 @@ struct UpdatedGather {
     /// strata's radiance that is indirect light times the relative change of their direct light since they were traced.
     double staleness = 0.0;
 
-    /// The gather at t: `born` with the changes applied.
-    GatherTrace applied(const GatherTrace &born) const;
+    /// Brings g, the gather at s, to t in place (an update's successor takes its predecessor's trace: no second copy
+    /// of it stands beside the first, docs/algorithms.md §1.10), and returns the strata whose fields changed.
+    std::vector<TraceChange> applyTo(GatherTrace &g) const;
 };
 
 /// Where the emitters are at the gather's frame s and at frame t.

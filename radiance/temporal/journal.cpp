@@ -15,41 +15,19 @@ enum class TraceKind : uint8_t {
     Changes = 2  ///< the strata that differ from its predecessor's trace, field by field (an update's successor)
 };
 
-/// Which fields of a stratum differ from the predecessor's: bits of a changed stratum's mask. kReshaded: its direct
-/// light alone is written, its radiance being the re-shade of docs/algorithms.md §1.9 (recomputed on reading, the same
-/// arithmetic, so bit for bit).
-enum : uint8_t { kRadiance = 1, kDistance = 2, kHit = 4, kDirect = 8, kDirectTraced = 16, kReshaded = 32 };
-
-bool sameHit(const Hit &a, const Hit &b) {
-    return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim;
-}
-
-/// Whether trace b can be written as changes from a: the same strata, directions and streams.
-bool changesFrom(const GatherTrace &a, const GatherTrace &b) {
-    return !a.hits.empty() && a.key == b.key && a.strata.M == b.strata.M && a.strata.N == b.strata.N && a.strata.kind == b.strata.kind &&
-           a.strata.dirs == b.strata.dirs;
-}
-
-void writeChanges(BinaryWriter &w, const GatherTrace &a, const GatherTrace &b) {
-    std::vector<std::pair<uint32_t, uint8_t>> changed;
-    for (size_t i = 0; i < b.hits.size(); ++i) {
-        const uint8_t mask = uint8_t((a.strata.radiance[i] != b.strata.radiance[i]).any() ? kRadiance : 0) |
-                             uint8_t(a.strata.distance[i] != b.strata.distance[i] ? kDistance : 0) | uint8_t(sameHit(a.hits[i], b.hits[i]) ? 0 : kHit) |
-                             uint8_t((a.direct[i] != b.direct[i]).any() ? kDirect : 0) | uint8_t((a.directTraced[i] != b.directTraced[i]).any() ? kDirectTraced : 0);
-        const bool reshaded = mask == (kRadiance | kDirect) &&
-                              (reshadedRadiance(a.strata.radiance[i], a.direct[i], b.direct[i]) == b.strata.radiance[i]).all();
-        if (mask) changed.emplace_back(uint32_t(i), reshaded ? kReshaded : mask);
-    }
-    w.put(uint64_t(changed.size()));
-    for (const auto &[i, mask] : changed) {
-        w.put(i);
-        w.put(mask);
-        if (mask & kRadiance) w.putFixed(b.strata.radiance[i]);
-        if (mask & kDistance) w.put(b.strata.distance[i]);
-        if (mask & kHit) writeHit(w, b.hits[i]);
-        if (mask & kDirect) w.putFixed(b.direct[i]);
-        if (mask & kDirectTraced) w.putFixed(b.directTraced[i]);
-        if (mask & kReshaded) w.putFixed(b.direct[i]);
+/// The changed strata of b, its fields as `changes` says (radiance/temporal/gather_update.h).
+void writeChanges(BinaryWriter &w, const std::vector<TraceChange> &changes, const GatherTrace &b) {
+    w.put(uint64_t(changes.size()));
+    for (const TraceChange &c : changes) {
+        const size_t i = c.index;
+        w.put(c.index);
+        w.put(c.fields);
+        if (c.fields & kRadiance) w.putFixed(b.strata.radiance[i]);
+        if (c.fields & kDistance) w.put(b.strata.distance[i]);
+        if (c.fields & kHit) writeHit(w, b.hits[i]);
+        if (c.fields & kDirect) w.putFixed(b.direct[i]);
+        if (c.fields & kDirectTraced) w.putFixed(b.directTraced[i]);
+        if (c.fields & kReshaded) w.putFixed(b.direct[i]);
     }
 }
 
@@ -72,22 +50,22 @@ void readChanges(BinaryReader &in, GatherTrace &g, size_t objects) {
     }
 }
 
-/// The record at index i's trace in a journal entry: none, whole, or as the changes from its predecessor's, at index
-/// j (which the store still holds: a life that ends at t keeps its trace through t).
+/// The record at index i's trace in a journal entry: none, whole, or, for an update's successor (which took its
+/// predecessor's trace, at index j), as the strata the update changed.
 template <class R> void writeTrace(BinaryWriter &w, const Store<R> &store, size_t i, int64_t j) {
-    const GatherTrace &g = store.records[i].trace;
-    if (g.hits.empty()) {
+    const Persistent<R> &p = store.records[i];
+    if (p.trace.hits.empty()) {
         w.put(TraceKind::None);
         return;
     }
-    if (j >= 0 && changesFrom(store.records[size_t(j)].trace, g)) {
+    if (j >= 0 && p.traceChanges) {
         w.put(TraceKind::Changes);
         w.put(int32_t(store.records[size_t(j)].id));
-        writeChanges(w, store.records[size_t(j)].trace, g);
+        writeChanges(w, *p.traceChanges, p.trace);
         return;
     }
     w.put(TraceKind::Whole);
-    g.write(w);
+    p.trace.write(w);
 }
 
 template <class R> void readTrace(BinaryReader &in, Store<R> &store, size_t i, size_t objects) {

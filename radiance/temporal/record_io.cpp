@@ -60,7 +60,7 @@ namespace {
 template <class T> size_t heap(const std::vector<T> &v) { return v.capacity() * sizeof(T); }
 size_t heap(const IrradianceRecord &) { return 0; }
 size_t heap(const RadianceRecord &r) { return heap(r.lambda) + heap(r.gradS) + heap(r.gradT); }
-template <class R> size_t heap(const std::optional<R> &r) { return r ? heap(*r) : 0; }
+template <class T> size_t heap(const std::optional<T> &r) { return r ? heap(*r) : 0; }
 size_t heap(const GatherTrace &g) {
     return heap(g.strata.dirs) + heap(g.strata.radiance) + heap(g.strata.distance) + heap(g.hits) + heap(g.direct) + heap(g.directTraced);
 }
@@ -68,7 +68,7 @@ size_t heap(const GatherTrace &g) {
 } // namespace
 
 template <class R> size_t Persistent<R>::bytes() const {
-    return sizeof(Persistent) + heap(born) + heap(estimate) + heap(end) + heap(view.samples) + heap(trace) + heap(narrowed);
+    return sizeof(Persistent) + heap(born) + heap(estimate) + heap(end) + heap(view.samples) + heap(trace) + heap(narrowed) + heap(traceChanges);
 }
 
 template struct Persistent<IrradianceRecord>;

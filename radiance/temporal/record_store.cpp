@@ -134,12 +134,23 @@ template <class R> Followed<R> followTo(const StepContext &c, const Persistent<R
     return {std::move(u), std::move(v)};
 }
 
-/// The record a followed one's update makes at c's frame (its successor, or its end value).
-template <class R> R updatedRecord(const StepContext &c, const Persistent<R> &p, const UpdatedGather &u, GatherTrace *trace) {
-    GatherTrace g = u.applied(p.trace);
-    R r = fromStrata(p.born, g.strata, recordFrame(p.born), p.at, c);
-    if (trace) *trace = std::move(g);
-    return r;
+/// The end value a followed record's update gives at c's frame: its strata with the update's changes (the trace stays
+/// the record's).
+template <class R> R updatedValue(const StepContext &c, const Persistent<R> &p, const UpdatedGather &u) {
+    HemisphereStrata h = p.trace.strata;
+    for (const StratumChange &s : u.changes) {
+        h.radiance[s.index] = s.now.radiance;
+        h.distance[s.index] = s.now.distance;
+    }
+    return fromStrata(p.born, h, recordFrame(p.born), p.at, c);
+}
+
+/// The successor a followed record's update makes at c's frame: it takes the record's trace and applies the update
+/// to it in place (docs/algorithms.md §1.10), keeping the changes for the journal entry.
+template <class R> void takeUpdate(const StepContext &c, Persistent<R> &old, const UpdatedGather &u, Persistent<R> &successor) {
+    successor.trace = std::move(old.trace);
+    successor.traceChanges = u.applyTo(successor.trace);
+    successor.born = fromStrata(old.born, successor.trace.strata, recordFrame(old.born), old.at, c);
 }
 
 /// The dark floor of docs/algorithms.md §1.3 over the born values of the records `which`: 1e-3 x their mean magnitude,
@@ -256,7 +267,7 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
     std::vector<uint8_t> byUpdate(due.size(), 0);
     tbb::parallel_for(size_t(0), due.size(), [&](size_t k) {
         if (!seen[k]) return;
-        const Persistent<R> &old = records[due[k]];
+        Persistent<R> &old = records[due[k]];
         const Similarity d = toFrame(scene, old, c.frame);
         Persistent<R> &p = fresh[k];
         p.at = carried(old.at, d);
@@ -267,7 +278,7 @@ template <class R> void Store<R>::expire(const StepContext &c, TemporalFrameStat
         p.t0 = c.frame;
         p.pixel = old.pixel;
         if (updates[k] && updates[k]->gather.staleness <= c.job.temporal.accuracy) {
-            p.born = updatedRecord(c, old, updates[k]->gather, &p.trace);
+            takeUpdate(c, old, updates[k]->gather, p);
             byUpdate[k] = 1;
             return;
         }
@@ -315,8 +326,10 @@ template <class R> void Store<R>::retire(int t) {
 }
 
 template <class R> void Store<R>::dropTraces(int t) {
-    for (Persistent<R> &p : records)
+    for (Persistent<R> &p : records) {
+        p.traceChanges.reset();
         if (t == kNever || (!p.aliveAt(t) && !p.endsAt(t))) p.trace = GatherTrace();
+    }
 }
 
 template <class R> void Store<R>::fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const {
@@ -397,7 +410,7 @@ template <class R> void Store<R>::detect(const StepContext &c, TemporalFrameStat
             if (p.followed) u = followTo(c, p, rays[cut[k]]); // §1.9: a followed record's value now is its update
             PCG32 rng = recordRng(c.job.render, c.frame, p.pixel ^ kEndSalt);
             const R e = u && u->gather.staleness <= c.job.temporal.accuracy
-                            ? updatedRecord(c, p, u->gather, nullptr)
+                            ? updatedValue(c, p, u->gather)
                             : gatherAt(p.born, carried(p.at, d), movedFrame(recordFrame(p.born), d), c, rng, rays[cut[k]], nullptr);
             rejected[k] = !finiteValue(e);
             p.end = rejected[k] ? p.born : p.moves ? moved(e, d.inverse()) : e; // a rejected end value: the piece holds its birth value

@@ -9,6 +9,7 @@
 
 #include "radiance/modes/placement.h"
 #include "radiance/temporal/change_detection.h"
+#include "radiance/temporal/gather_update.h"
 #include "radiance/temporal/sequence.h"
 
 #include <optional>
@@ -57,6 +58,9 @@ template <class R> struct Persistent {
     bool followed = false;
     int checkAt = 0;            ///< followed: the next frame its update is made at (docs/algorithms.md §1.9)
     GatherTrace trace;          ///< its gather: until the estimate is made, or for the life of a followed record
+    /// An update's successor, until the journal entry of its birth frame: the strata the update changed in the trace it
+    /// took from its predecessor (the entry writes them, not the whole trace).
+    std::optional<std::vector<TraceChange>> traceChanges;
     /// The radii neighbour clamping gave it at frames after t0, by frame: a clamping at frame t shrinks the record
     /// for frames t on only, so pass 2 of interpolated shades each frame with the radii in force at that frame
     /// (docs/algorithms.md §1.6).
@@ -127,8 +131,7 @@ public:
     /// a followed one by its update, any other by a new gather.
     void expire(const StepContext &c, TemporalFrameStats &stats);
     /// Frees the traces of the records not alive at frame t and not ending there: no frame from t on updates them
-    /// (t = kNever: every trace). A life that ends at t keeps its trace through t: frame t's journal entry writes its
-    /// successor's trace as the changes from it.
+    /// (t = kNever: every trace); and every record's traceChanges: the journal entries before t are written.
     void dropTraces(int t);
     /// Inserts the records alive at frame t into the frame's cache, their index there in ids (cache id -> store index).
     void fill(const StepContext &c, FrameCaches &caches, TemporalMode mode, std::vector<size_t> &ids) const;

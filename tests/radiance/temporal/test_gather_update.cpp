@@ -132,7 +132,8 @@ TEST_CASE("a followed gather brought to a later frame equals a fresh gather ther
         for (int t : {1, 4, 8, 11}) {
             RayCounters rays;
             const UpdatedGather u = updateGather(s.gather(t), s.sources, born, at, Frame(at.n), 0, t, rays);
-            const GatherTrace now = u.applied(born);
+            GatherTrace now = born;
+            u.applyTo(now);
             GatherTrace fresh;
             gatherRecord(s, at, 0, 77, nullptr); // the same stream at frame 0 and t: static noise
             PCG32 rng = recordRng(s.job.render, t, 77);
@@ -175,7 +176,12 @@ TEST_CASE("a record under a steadily moving light is re-shaded, not gathered ane
         CHECK(updated == 1);
         CHECK(retraced == 0);
         CHECK(indirectRays == 0); // no gather ray: shadow rays alone (and the camera ray that sees it is still seen)
-        const RadianceRecord &next = store.records[size_t(store.records[0].successor)].born;
+        // The successor took its predecessor's trace and changed it in place (docs/algorithms.md §1.10): one trace, not two.
+        const Persistent<RadianceRecord> &successor = *store.find(store.records[0].successor);
+        CHECK(store.records[0].trace.hits.empty());
+        CHECK(successor.trace.hits.size() == size_t(successor.trace.strata.M * successor.trace.strata.N));
+        CHECK((successor.traceChanges && !successor.traceChanges->empty()));
+        const RadianceRecord &next = successor.born;
         GatherTrace unused;
         const RadianceRecord fresh = gatherRecord(s, at, ended, 5, &unused);
         // Noise of the fresh gather's lambda_00: its strata's radiance spread, sqrt(sum (L_i - mean)^2) 2 pi / (MN) Y_00.

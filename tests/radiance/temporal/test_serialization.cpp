@@ -438,14 +438,28 @@ TEST_CASE("serialization: followed records' traces round-trip through the record
     p1.n = kNever;
     p1.successor = -1;
     p1.end.reset();
-    GatherTrace &g = p1.trace;
-    g.strata.radiance[2] = v.fixed<Color3f>();
-    g.strata.distance[2] = v.next<float>();
-    g.hits[2].p = v.fixed<Point3f>();
-    g.direct[2] = g.directTraced[2] = v.fixed<Color3f>();
+    // The update, applied in place to the trace the successor takes (docs/algorithms.md §1.10).
+    StratumChange two{2, {}, true}, five{5, {}, false};
+    two.now.radiance = v.fixed<Color3f>();
+    two.now.distance = v.next<float>();
+    two.now.hit = p0.trace.hits[2];
+    two.now.hit.p = v.fixed<Point3f>();
+    two.now.direct = v.fixed<Color3f>();
     const Color3f now = v.fixed<Color3f>();
-    g.strata.radiance[5] = reshadedRadiance(p0.trace.strata.radiance[5], p0.trace.direct[5], now);
-    g.direct[5] = now;
+    five.now.radiance = reshadedRadiance(p0.trace.strata.radiance[5], p0.trace.direct[5], now);
+    five.now.distance = p0.trace.strata.distance[5];
+    five.now.hit = p0.trace.hits[5];
+    five.now.direct = now;
+    UpdatedGather u;
+    u.changes = {two, five};
+    p1.traceChanges = u.applyTo(p1.trace);
+    REQUIRE(p1.traceChanges->size() == 2);
+    CHECK((*p1.traceChanges)[0].index == 2);
+    CHECK((*p1.traceChanges)[0].fields == (kRadiance | kDistance | kHit | kDirect | kDirectTraced));
+    CHECK((*p1.traceChanges)[1].index == 5);
+    CHECK((*p1.traceChanges)[1].fields == kReshaded);
+    CHECK((p1.trace.directTraced[2] == two.now.direct).all());
+    CHECK((p1.trace.directTraced[5] == p0.trace.directTraced[5]).all()); // a re-shaded stratum keeps the direct light it was traced with
     store.add(Persistent<RadianceRecord>(p0));
     store.add(Persistent<RadianceRecord>(p1));
     BinaryWriter whole, chunked;

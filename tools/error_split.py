@@ -223,7 +223,11 @@ def split_scene(a, scene):
     for key, extra in variants.items():
         log(a, f"{name}: {PART_LABEL[key]} ({' '.join(extra)})")
         runs[key] = trc_render(a, scene, os.path.join(base, f"{key}-{tag}"), common + extra)
-    dirs = {"default": f"default-{tag}", **{k: f"{k}-{tag}" for k in PARTS}}
+    # trc pt at the same spp: the error of the per-pixel part alone (camera samples and direct light, no cache), which
+    # the residual is to be compared with.
+    log(a, f"{name}: trc pt at {a.spp} spp")
+    runs["pt"] = trc_render(a, scene, os.path.join(base, f"pt-f{a.frame}-s{a.spp}"), ["--mode", "pt", "--spp", str(a.spp)])
+    dirs = {"default": f"default-{tag}", **{k: f"{k}-{tag}" for k in PARTS}, "pt": f"pt-f{a.frame}-s{a.spp}"}
     _, material = read_layers(frame_exr(os.path.join(base, dirs["default"]), a.frame))
     if material is None:
         raise InputError(f"{frame_exr(os.path.join(base, dirs['default']), a.frame)}: no material.id layer (a trc from before it?)")
@@ -249,7 +253,7 @@ def split_scene(a, scene):
         for metric, i in [("relmse", 0), ("flip", 1)]:
             own = {k: float(maps[k][i][mask].mean()) for k in maps}
             row[metric] = {"default": own["default"], **{k: {"removed": own["default"] - own[k], "own": own[k]} for k in PARTS},
-                           "residual": own["default"] - sum(own["default"] - own[k] for k in PARTS)}
+                           "residual": own["default"] - sum(own["default"] - own[k] for k in PARTS), "pt": own["pt"]}
         rows.append(row)
 
     def run_info(s):
@@ -270,17 +274,18 @@ def table_lines(a, results, when):
     ref = f"{a.ref_spp}-spp {'Mitsuba 3 (llvm_ad_rgb)' if a.reference == 'mitsuba' else 'trc pt'}"
     lines = [f"Frame {a.frame}, {a.resolution}, {a.spp} spp, the scene's bounces, radiance mode"
              f"{f', --sh-order {a.sh_order}' if a.sh_order else ''}, against a {ref} frame; {machine()}; {when}", "",
-             "Each part: the error that change removes (the default's minus the variant's), and (in brackets) the variant's own.", ""]
+             "Each part: the error that change removes (the default's minus the variant's), and (in brackets) the variant's own; "
+             "pt: trc pt's own error at the same spp.", ""]
     for metric, label, digits in [("relmse", "relMSE", 5), ("flip", "LDR-FLIP", 4)]:
         lines += [f"{label}:", "",
-                  "| scene | material | pixels | default | band limit | interpolation | record noise | residual |",
-                  "|---|---|---:|---:|---:|---:|---:|---:|"]
+                  "| scene | material | pixels | default | band limit | interpolation | record noise | residual | pt |",
+                  "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
         for r in results:
             for row in r["rows"]:
                 m = row[metric]
                 lines.append(f"| {r['scene']} | {row['material']} | {row['pixels']} | {m['default']:.{digits}f} | "
                              + " | ".join(f"{m[k]['removed']:.{digits}f} ({m[k]['own']:.{digits}f})" for k in PARTS)
-                             + f" | {m['residual']:.{digits}f} |")
+                             + f" | {m['residual']:.{digits}f} | {m['pt']:.{digits}f} |")
         lines.append("")
     lines += ["Runs (records created; records per pixel that asks for one, i.e. whose first hit is no emitter; lookups without a record in reach, path traced; seconds):", "",
               "| scene | default (order, hemisphere) | band limit | interpolation | record noise |", "|---|---|---|---|---|"]

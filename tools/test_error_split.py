@@ -22,9 +22,9 @@ W, H = 40, 32
 
 
 def group_mean(rows, metric, key):
-    """The pixel-weighted mean of a variant's own error over rows ("default": the default run's)."""
+    """The pixel-weighted mean of a variant's own error over rows ("default": the default run's; "pt": trc pt's)."""
     n = sum(r["pixels"] for r in rows)
-    return sum(r["pixels"] * (r[metric]["default"] if key == "default" else r[metric][key]["own"]) for r in rows) / n
+    return sum(r["pixels"] * (r[metric][key] if key in ("default", "pt") else r[metric][key]["own"]) for r in rows) / n
 
 
 def main():
@@ -55,8 +55,8 @@ def main():
             failures.append(f"pixel counts: all {rows['all']['pixels']}, materials {[(m['material'], m['pixels']) for m in materials]}, "
                             f"expected both to make {W * H}")
         for metric in ["relmse", "flip"]:
-            for key in ["default", "band", "interp", "noise"]:
-                whole = rows["all"][metric]["default"] if key == "default" else rows["all"][metric][key]["own"]
+            for key in ["default", "band", "interp", "noise", "pt"]:
+                whole = rows["all"][metric][key] if key in ("default", "pt") else rows["all"][metric][key]["own"]
                 if abs(group_mean(materials, metric, key) - whole) > 1e-9 + 1e-6 * abs(whole):
                     failures.append(f"{metric} {key}: the image's {whole} is not its materials' pixel-weighted mean "
                                     f"{group_mean(materials, metric, key)}")

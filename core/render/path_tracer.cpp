@@ -2,11 +2,13 @@
 
 namespace trc {
 
-Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
-                        PCG32 &rng, RayCounters &rays, FirstDirect *first) {
+Color3f radianceAt(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const ShadingPoint &at, bool countEmission,
+                   PCG32 &rng, RayCounters &rays, FirstDirect *first) {
     const Scene &scene = accel.scene();
     Color3f L = Color3f::Zero(), throughput = Color3f::Ones();
-    ShadingPoint sp = makeShadingPoint(scene, hit, -ray.d);
+    ShadingPoint sp = at; // the vertex being shaded; at the loop's end the next one
+    Ray ray;
+    Hit hit;
     if (sp.material->isEmitter()) {
         // Only the first hit counts emission in full; later vertices add it below, MIS-weighted.
         if (countEmission) L += emitted(sp);

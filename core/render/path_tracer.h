@@ -26,14 +26,20 @@ struct FirstDirect {
     Color3f value = Color3f::Zero();
 };
 
-/// Radiance leaving a first hit toward -ray.d, by path tracing from it.
-/// countEmission: add the hit's own emission (camera rays) or not (gather rays
+/// Radiance leaving the shading point sp toward sp's wo, by path tracing from it.
+/// countEmission: add the point's own emission (camera rays) or not (gather rays
 /// of the caches, whose direct light is computed per pixel).
-/// first, when given, draws the first hit's light samples from first->rng and receives their term in first->value.
+/// first, when given, draws the first vertex's light samples from first->rng and receives their term in first->value.
 /// Every vertex gets direct light by next-event estimation (MIS-weighted against the BSDF sample that continues the
 /// path) and the path goes on along a direction importance-sampled from its BSDF. pt mode calls it at each camera
-/// ray's first hit with countEmission (core/render/renderer.h finds that hit).
-Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, Ray ray, Hit hit, bool countEmission,
-                        PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr);
+/// ray's first hit with countEmission (core/render/renderer.h finds that hit and its shading point).
+Color3f radianceAt(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const ShadingPoint &sp, bool countEmission,
+                   PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr);
+
+/// radianceAt the shading point of `hit`, seen along ray.
+inline Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const Ray &ray, const Hit &hit,
+                               bool countEmission, PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr) {
+    return radianceAt(accel, emitters, settings, makeShadingPoint(accel.scene(), hit, -ray.d), countEmission, rng, rays, first);
+}
 
 } // namespace trc

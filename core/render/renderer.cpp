@@ -27,8 +27,8 @@ FrameResult renderFrame(Accel &accel, int frame, const RenderSettings &settings,
     const Emitters emitters(accel);
     NoCounters none;
     return renderImage(accel, frameCamera(accel.scene(), frame, settings), frame, settings, progress, none,
-                       [&](const Ray &ray, const ShadingPoint *first, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) {
-                           return radianceFromHit(accel, emitters, settings.pt, ray, first->hit, true, rng, rays);
+                       [&](const ShadingPoint &first, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) {
+                           return radianceAt(accel, emitters, settings.pt, first, true, rng, rays);
                        });
 }
 

@@ -60,9 +60,9 @@ int tileCount(int width, int height);
 /// The sx x sy strata grid for n samples: the largest sx <= sqrt(n) dividing n.
 void strataGrid(int n, int &sx, int &sy);
 
-/// Renders an image whose every sample is radiance(cameraRay, firstHit, rng, rays, counters, pixel), firstHit the
-/// shading point where the camera ray first meets accel's scene (nullptr where it escapes), and the AOV layers of
-/// those first hits. Each tile keeps its own Counters (summed into `counters`, which must start at zero, in no fixed
+/// Renders an image whose every sample is radiance(firstHit, rng, rays, counters, pixel), firstHit the shading point
+/// where the sample's camera ray first meets accel's scene (black where it escapes, with no call), and the AOV layers
+/// of those first hits. Each tile keeps its own Counters (summed into `counters`, which must start at zero, in no fixed
 /// order: counts only, never pixels).
 template <class Counters, class RadianceFn>
 FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, const RenderSettings &settings, ProgressReporter *progress,
@@ -105,7 +105,7 @@ FrameResult renderImage(const Accel &accel, const Camera &camera, int frame, con
                         albedoSum += aov.albedo.cast<double>();
                         normalSum += aov.normal.array().cast<double>();
                         vote.add(aov.material); // the material layer is the samples' majority (docs/algorithms.md §8.4)
-                        Color3f L = found ? radiance(ray, &sp, rng, rays, tileCounters, pixel) : Color3f(Color3f::Zero());
+                        Color3f L = found ? radiance(sp, rng, rays, tileCounters, pixel) : Color3f(Color3f::Zero());
                         if (!isFinite(L)) { // a NaN or Inf sample must never reach the image; it is counted
                             L = Color3f::Zero();
                             ++invalid;

@@ -154,10 +154,10 @@ FrameResult shadeFrame(const FrameContext &c, const FrameCaches &caches, Progres
     const RayTimes embree1 = RayTiming::totals();
     ShadingTile total;
     FrameResult result = renderImage(c.accel, c.camera, c.frame, c.rs, progress, total,
-                                     [&](const Ray &ray, const ShadingPoint *sp, PCG32 &rng, RayCounters &rays, ShadingTile &tile, uint64_t pixel) {
-                                         const Color3f L = radianceFromHit(c.accel, c.emitters, direct, ray, sp->hit, true, rng, rays);
-                                         if (!indirect || sp->material->isEmitter()) return L;
-                                         return Color3f(L + shadeIndirect(*sp, rng, rays, tile, pixel));
+                                     [&](const ShadingPoint &sp, PCG32 &rng, RayCounters &rays, ShadingTile &tile, uint64_t pixel) {
+                                         const Color3f L = radianceAt(c.accel, c.emitters, direct, sp, true, rng, rays);
+                                         if (!indirect || sp.material->isEmitter()) return L;
+                                         return Color3f(L + shadeIndirect(sp, rng, rays, tile, pixel));
                                      });
     stats.secondsShading = t1.seconds();
     stats.embreeSecondsShading = (RayTiming::totals() - embree1).seconds;

@@ -52,42 +52,43 @@ StratumUpdate stratumUpdate(const GatherTrace &born, const Frame &frame, const P
 
 namespace {
 
+/// One stratum of a gather, field by field, as the journal compares them.
+struct StratumFields {
+    Color3f radiance, direct, directTraced;
+    float distance;
+    Hit hit;
+};
+
+StratumFields fieldsOf(const GatherTrace &g, size_t i) {
+    return {g.strata.radiance[i], g.direct[i], g.directTraced[i], g.strata.distance[i], g.hits[i]};
+}
+
 bool sameHit(const Hit &a, const Hit &b) {
     return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim;
 }
 
-} // namespace
-
-uint8_t changedFields(const GatherTrace &a, size_t j, const GatherTrace &b, size_t i) {
-    const uint8_t fields = uint8_t((a.strata.radiance[j] != b.strata.radiance[i]).any() ? kRadiance : 0) |
-                           uint8_t(a.strata.distance[j] != b.strata.distance[i] ? kDistance : 0) | uint8_t(sameHit(a.hits[j], b.hits[i]) ? 0 : kHit) |
-                           uint8_t((a.direct[j] != b.direct[i]).any() ? kDirect : 0) |
-                           uint8_t((a.directTraced[j] != b.directTraced[i]).any() ? kDirectTraced : 0);
-    const bool reshaded = fields == (kRadiance | kDirect) &&
-                          (reshadedRadiance(a.strata.radiance[j], a.direct[j], b.direct[i]) == b.strata.radiance[i]).all();
+/// The TraceField bits of stratum b against what it was, a (0: the same).
+uint8_t changedFields(const StratumFields &a, const StratumFields &b) {
+    const uint8_t fields = uint8_t((a.radiance != b.radiance).any() ? kRadiance : 0) | uint8_t(a.distance != b.distance ? kDistance : 0) |
+                           uint8_t(sameHit(a.hit, b.hit) ? 0 : kHit) | uint8_t((a.direct != b.direct).any() ? kDirect : 0) |
+                           uint8_t((a.directTraced != b.directTraced).any() ? kDirectTraced : 0);
+    const bool reshaded = fields == (kRadiance | kDirect) && (reshadedRadiance(a.radiance, a.direct, b.direct) == b.radiance).all();
     return reshaded ? uint8_t(kReshaded) : fields;
 }
 
+} // namespace
+
 std::vector<TraceChange> UpdatedGather::applyTo(GatherTrace &g) const {
     std::vector<TraceChange> out;
-    GatherTrace before; // one stratum of g as it was, for its changed fields
-    before.strata = HemisphereStrata(1, 1, g.strata.kind);
-    before.hits.resize(1);
-    before.direct.resize(1);
-    before.directTraced.resize(1);
     for (const StratumChange &c : changes) {
         const size_t i = c.index;
-        before.strata.radiance[0] = g.strata.radiance[i];
-        before.strata.distance[0] = g.strata.distance[i];
-        before.hits[0] = g.hits[i];
-        before.direct[0] = g.direct[i];
-        before.directTraced[0] = g.directTraced[i];
+        const StratumFields before = fieldsOf(g, i);
         g.strata.radiance[i] = c.now.radiance;
         g.strata.distance[i] = c.now.distance;
         g.hits[i] = c.now.hit;
         g.direct[i] = c.now.direct;
         if (c.retraced) g.directTraced[i] = c.now.direct;
-        if (const uint8_t fields = changedFields(before, 0, g, i)) out.push_back({uint32_t(i), fields});
+        if (const uint8_t fields = changedFields(before, fieldsOf(g, i))) out.push_back({uint32_t(i), fields});
     }
     return out;
 }

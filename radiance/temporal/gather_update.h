@@ -41,9 +41,6 @@ struct TraceChange {
     uint8_t fields = 0;
 };
 
-/// The TraceField bits of stratum i of gather b against the same stratum j of gather a (0: the same).
-uint8_t changedFields(const GatherTrace &a, size_t j, const GatherTrace &b, size_t i);
-
 /// A followed gather brought from frame s to frame t: the strata that changed (the others are as at s).
 struct UpdatedGather {
     std::vector<StratumChange> changes; ///< in stratum order

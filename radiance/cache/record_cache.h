@@ -22,6 +22,10 @@ struct CacheSettings {
     /// Interpolation needs at least this total weight; below it a new record is due. Default 0.3.
     float minWeight = 0.3f;
     bool neighborClamping = true; ///< Krivanek et al. 2006 (docs/algorithms.md §5.6), default on
+    /// --lookup-spread s: lookups weigh a record as if its radius were s R (placement's coverage keeps R), so that
+    /// more records blend and their noise shows less (docs/algorithms.md §5.7). Default 1.5 (tools/error_split.py
+    /// runs of 2026-12-20, every shipped scene: relMSE and FLIP 0-14% lower than at 1; 2 blurs light on some).
+    float lookupSpread = 1.5f;
 };
 
 /// Neighbor clamping between a new record and one already there (Krivanek et al. 2006; docs/algorithms.md §5.6):
@@ -51,31 +55,26 @@ public:
         const uint32_t id = uint32_t(records_.size());
         // Lookups see the records within their reach R a, the only ones that can weigh above 0 (a radius only
         // shrinks later, under neighbor clamping); neighbor clamping needs those whose radius covers a point.
-        octree_.insert(id, record.p, recordReach(record, kappa()));
+        octree_.insert(id, record.p, recordReach(record, kappa(), std::max(1.0f, settings_.lookupSpread)));
         if (settings_.neighborClamping) clampOctree_.insert(id, record.p, std::max(record.radius, record.unclampedRadius));
         records_.push_back(std::move(record));
         return id;
     }
 
-    /// Weight of one record for a query (<= 0: unusable); records in front of p are unusable.
-    float weight(const Point3f &p, const Normal3f &n, const RecordSupport &r) const {
+    /// Weight of one record for a query (<= 0: unusable) at spread s (§5.7); records in front of p are unusable.
+    float weight(const Point3f &p, const Normal3f &n, const RecordSupport &r, float spread = 1.0f) const {
         if (inFront(p, n, r)) return 0.0f;
-        return settings_.weight == WeightKind::KappaMax ? weightKappaMax(p, n, r, kappa()) : weightWard(p, n, r, settings_.accuracy);
+        return settings_.weight == WeightKind::KappaMax ? weightKappaMax(p, n, r, kappa(), spread) : weightWard(p, n, r, settings_.accuracy, spread);
     }
 
-    /// Calls visit(id, record, w) for every record with positive weight at (p, n), in insertion order per octree node.
-    template <class F> void forEachUsable(const Point3f &p, const Normal3f &n, F &&visit) const {
-        octree_.lookup(p, [&](uint32_t id) {
-            const Record &r = records_[id];
-            const float w = weight(p, n, r);
-            if (w > 0.0f) visit(id, r, w);
-        });
-    }
+    /// Calls visit(id, record, w) for every record a lookup at (p, n) weighs above 0 (at the lookup spread), in
+    /// insertion order per octree node.
+    template <class F> void forEachUsable(const Point3f &p, const Normal3f &n, F &&visit) const { forEachWeighted(p, n, settings_.lookupSpread, visit); }
 
-    /// The total weight of the records usable at (p, n): below settings().minWeight a new record is due.
+    /// The total weight of the records covering (p, n), at spread 1: below settings().minWeight a new record is due.
     float weightSum(const Point3f &p, const Normal3f &n) const {
         float sum = 0.0f;
-        forEachUsable(p, n, [&](uint32_t, const Record &, float w) { sum += w; });
+        forEachWeighted(p, n, 1.0f, [&](uint32_t, const Record &, float w) { sum += w; });
         return sum;
     }
 
@@ -84,9 +83,17 @@ public:
     float kappa() const { return 1.0f / settings_.accuracy; }
 
 private:
+    template <class F> void forEachWeighted(const Point3f &p, const Normal3f &n, float spread, F &&visit) const {
+        octree_.lookup(p, [&](uint32_t id) {
+            const Record &r = records_[id];
+            const float w = weight(p, n, r, spread);
+            if (w > 0.0f) visit(id, r, w);
+        });
+    }
+
     CacheSettings settings_;
     std::vector<Record> records_;
-    RecordOctree octree_;      ///< over each record's reach R a (recordReach): the records a lookup may weigh above 0
+    RecordOctree octree_;      ///< over each record's reach max(1, s) R a (recordReach): the records a lookup may weigh above 0
     RecordOctree clampOctree_; ///< over max(R, unclamped R): the records whose radius covers a point (neighbor clamping)
 };
 

@@ -28,7 +28,7 @@ TEST_CASE("render options: stats.json's settings, the checkpoint key and --help'
     const nlohmann::json settings = job.toJson(3);
     CHECK(keysOf(settings) == std::set<std::string>{"mode", "spp", "bounces", "mis", "rr_depth", "light_samples", "frames", "resolution", "threads",
                                                     "seed", "noise", "exposure", "accuracy", "hemisphere", "min_spacing", "max_spacing", "weight",
-                                                    "lookups", "sh_order", "sh_tolerance", "sh_order_policy", "temporal", "temporal_accuracy", "max_lifespan", "change_detection",
+                                                    "lookup_spread", "lookups", "sh_order", "sh_tolerance", "sh_order_policy", "temporal", "temporal_accuracy", "max_lifespan", "change_detection",
                                                     "temporal_tau", "out", "quiet"});
     CHECK(settings["threads"] == 3);
     CHECK(settings["mode"] == "auto");

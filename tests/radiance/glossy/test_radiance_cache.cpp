@@ -257,7 +257,7 @@ std::vector<double> bruteForceLookup(const RadianceCache &cache, const Point3f &
     std::vector<double> sum(size_t(n2) * 3, 0.0);
     double weightSum = 0.0;
     for (const RadianceRecord &r : cache.records()) {
-        const double w = cache.weight(p, F.n, r);
+        const double w = cache.weight(p, F.n, r, cache.settings().lookupSpread);
         if (!(w > 0.0)) continue;
         const double ds = r.frame.s.dot(p - r.p), dt = r.frame.t.dot(p - r.p);
         std::vector<double> x(r.lambda.size());

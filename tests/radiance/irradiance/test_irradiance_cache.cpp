@@ -233,42 +233,48 @@ TEST_CASE("record octree lookups see every record whose extent holds the point",
 TEST_CASE("a cache lookup weighs exactly the records a scan of every record finds usable", "[irradiance][octree]") {
     // Records of many radii, unclamped radii up to 4x larger (as the screen-space clamp leaves them), normals
     // within 4 degrees of +z, inserted with neighbor clamping; queries near and between them. The octree may
-    // only skip records whose weight is 0, for every accuracy and both weights (the reach is R a, docs/algorithms.md §5).
+    // only skip records whose weight is 0, for every accuracy, both weights and lookup spreads below, at and above 1
+    // (the reach is max(1, s) R a, docs/algorithms.md §5.5, §5.7); placement's coverage sums the weights at spread 1.
     for (const WeightKind kind : {WeightKind::KappaMax, WeightKind::Ward})
-        for (const float accuracy : {0.5f, 1.0f, 2.0f}) {
-            CacheSettings settings;
-            settings.accuracy = accuracy;
-            settings.weight = kind;
-            IrradianceCache cache(Eigen::AlignedBox3f(Point3f(-1, -1, -1), Point3f(1, 1, 1)), settings);
-            PCG32 rng(7, uint64_t(accuracy * 10) + 100 * int(kind));
-            auto normal = [&] {
-                const Vector3f v(0.1f * rng.nextFloat() - 0.05f, 0.1f * rng.nextFloat() - 0.05f, 1.0f);
-                return Normal3f(v.normalized());
-            };
-            for (int i = 0; i < 800; ++i) {
-                IrradianceRecord r = recordAt(Point3f(2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 0.1f * rng.nextFloat()), normal(),
-                                              0.01f + 0.2f * std::pow(rng.nextFloat(), 2.0f));
-                r.unclampedRadius = r.radius * (1.0f + 3.0f * rng.nextFloat());
-                r.rMax = r.radius;
-                cache.insert(r);
-            }
-            long usable = 0;
-            for (int q = 0; q < 3000; ++q) {
-                const Point3f p(2.2f * rng.nextFloat() - 1.1f, 2.2f * rng.nextFloat() - 1.1f, 0.1f * rng.nextFloat());
-                const Normal3f n = normal();
-                std::vector<std::pair<uint32_t, float>> seen, scan;
-                cache.forEachUsable(p, n, [&](uint32_t id, const IrradianceRecord &, float w) { seen.emplace_back(id, w); });
-                for (uint32_t i = 0; i < cache.records().size(); ++i) {
-                    const float w = cache.weight(p, n, cache.records()[i]);
-                    if (w > 0.0f) scan.emplace_back(i, w);
+        for (const float accuracy : {0.5f, 1.0f, 2.0f})
+            for (const float spread : {0.7f, 1.0f, 1.5f}) {
+                CacheSettings settings;
+                settings.accuracy = accuracy;
+                settings.weight = kind;
+                settings.lookupSpread = spread;
+                IrradianceCache cache(Eigen::AlignedBox3f(Point3f(-1, -1, -1), Point3f(1, 1, 1)), settings);
+                PCG32 rng(7, uint64_t(accuracy * 10) + 100 * int(kind));
+                auto normal = [&] {
+                    const Vector3f v(0.1f * rng.nextFloat() - 0.05f, 0.1f * rng.nextFloat() - 0.05f, 1.0f);
+                    return Normal3f(v.normalized());
+                };
+                for (int i = 0; i < 800; ++i) {
+                    IrradianceRecord r = recordAt(Point3f(2 * rng.nextFloat() - 1, 2 * rng.nextFloat() - 1, 0.1f * rng.nextFloat()), normal(),
+                                                  0.01f + 0.2f * std::pow(rng.nextFloat(), 2.0f));
+                    r.unclampedRadius = r.radius * (1.0f + 3.0f * rng.nextFloat());
+                    r.rMax = r.radius;
+                    cache.insert(r);
                 }
-                std::sort(seen.begin(), seen.end());
-                INFO("accuracy " << accuracy << " query " << p.transpose());
-                CHECK(seen == scan);
-                usable += long(scan.size());
+                long usable = 0;
+                for (int q = 0; q < 3000; ++q) {
+                    const Point3f p(2.2f * rng.nextFloat() - 1.1f, 2.2f * rng.nextFloat() - 1.1f, 0.1f * rng.nextFloat());
+                    const Normal3f n = normal();
+                    std::vector<std::pair<uint32_t, float>> seen, scan;
+                    cache.forEachUsable(p, n, [&](uint32_t id, const IrradianceRecord &, float w) { seen.emplace_back(id, w); });
+                    float coverage = 0.0f;
+                    for (uint32_t i = 0; i < cache.records().size(); ++i) {
+                        const float w = cache.weight(p, n, cache.records()[i], spread);
+                        if (w > 0.0f) scan.emplace_back(i, w);
+                        coverage += std::max(0.0f, cache.weight(p, n, cache.records()[i]));
+                    }
+                    std::sort(seen.begin(), seen.end());
+                    INFO("accuracy " << accuracy << " spread " << spread << " query " << p.transpose());
+                    CHECK(seen == scan);
+                    CHECK(cache.weightSum(p, n) == Approx(coverage).epsilon(1e-5).margin(1e-6));
+                    usable += long(scan.size());
+                }
+                CHECK(usable > 200); // the queries do meet records (230 at accuracy 0.5 with Ward weights and spread 0.7, up to thousands)
             }
-            CHECK(usable > 500); // the queries do meet records (575 at accuracy 0.5 with Ward weights, up to thousands)
-        }
 }
 
 namespace {
@@ -326,6 +332,54 @@ TEST_CASE("diffuse mode in the furnace matches the geometric series", "[irradian
     const double indirect = kPi * (expected - a * r * r) / a;
     INFO("record E " << m << " +- " << se << ", expected " << indirect);
     CHECK(std::abs(m - indirect) < 4.0 * se + 0.01 * indirect);
+}
+
+// docs/algorithms.md §5.7. In the furnace the indirect irradiance is the same everywhere on the shell, so whatever
+// varies across the shell's lookups is the records' own noise (each is a 456-path estimate) and the interpolation's
+// artefacts. Placement ignores the lookup spread, so both caches hold the very same records: only the blend differs.
+// The shell is large and the camera near it, so the patch it sees is nearly flat: the spread widens the weights'
+// distance term, not their normal term, which a curved patch would be limited by.
+TEST_CASE("in the furnace, a wider lookup spread averages the records' noise", "[irradiance][furnace][spread]") {
+    const float a = 0.7f, shell = 10.0f, r = 0.25f * shell;
+    char json[1024];
+    std::snprintf(json, sizeof json, R"({"camera": {"fov": 60, "keys": [{"eye": [0, 0, 8], "target": [0, 0, 20]}]},
+      "materials": {"wall": {"type": "diffuse", "albedo": [%g, %g, %g]}, "lamp": {"type": "emitter", "radiance": [1, 1, 1]}},
+      "objects": [{"name": "shell", "sphere": {"radius": %g}, "material": "wall"}, {"name": "lamp", "sphere": {"radius": %g}, "material": "lamp"}]})",
+                  a, a, a, shell, r);
+    const Scene scene = parseScene(json, "furnace.json");
+    std::vector<IrradianceRecord> records;
+    renderDiffuse(scene, 2, 64, 1, 2, &records, 0.5f);
+    REQUIRE(records.size() >= 30);
+    // Lookups on the part of the shell the records cover: each record's position moved by up to 0.3 across the view.
+    PCG32 rng(3, 4);
+    std::vector<Point3f> queries;
+    for (const IrradianceRecord &rec : records)
+        for (int k = 0; k < 20; ++k) {
+            const Vector3f jitter(0.6f * rng.nextFloat() - 0.3f, 0.6f * rng.nextFloat() - 0.3f, 0.0f);
+            queries.push_back(Point3f(shell * (rec.p + jitter).normalized()));
+        }
+    auto spreadOfLookups = [&](float spread, double &mean) {
+        CacheSettings settings;
+        settings.lookupSpread = spread;
+        IrradianceCache cache(Eigen::AlignedBox3f(Point3f::Constant(-shell), Point3f::Constant(shell)), settings);
+        for (const IrradianceRecord &rec : records) cache.insert(rec, false);
+        double sum = 0.0, sum2 = 0.0;
+        int n = 0;
+        for (const Point3f &p : queries) {
+            const Interpolation in = cache.interpolate(p, Normal3f(-p.normalized()));
+            if (!(in.weightSum > 0.0f)) continue;
+            sum += in.E.x();
+            sum2 += double(in.E.x()) * in.E.x();
+            ++n;
+        }
+        mean = sum / n;
+        return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+    };
+    double mean1 = 0.0, mean15 = 0.0;
+    const double sd1 = spreadOfLookups(1.0f, mean1), sd15 = spreadOfLookups(1.5f, mean15);
+    INFO(records.size() << " records; spread 1: E " << mean1 << " +- " << sd1 << "; spread 1.5: E " << mean15 << " +- " << sd15);
+    CHECK(sd15 < 0.8 * sd1);
+    CHECK(mean15 == Approx(mean1).epsilon(0.01)); // the same estimate, only smoother
 }
 
 TEST_CASE("diffuse mode gives finite, non-negative pixels on every shipped scene", "[irradiance][hard]") {

@@ -168,7 +168,7 @@ std::vector<RenderOption> makeRenderOptions() {
          positive([](auto &j) -> auto & { return j.cache.gather.maxSpacing; })},
         {"weight", weightKindNames().list("|"), "cache modes: Tabellion-Lamorlette kappa-max weight or Ward's 1988 weight", kScene, "weight", kResult,
          choice(weightKindNames(), [](auto &j) -> auto & { return j.cache.cache.weight; })},
-        {"lookup-spread", "S", "cache modes: lookups weigh each record as if its radius were S times its own (placement keeps it): more records blend", kScene,
+        {"lookup-spread", "S", "cache modes: lookups weigh the records as at accuracy a S, each reaching S times as far (placement keeps a): more records blend", kScene,
          "lookup_spread", kResult, positive([](auto &j) -> auto & { return j.cache.cache.lookupSpread; })},
         {"lookups", lookupRateNames().list("|"),
          "cache modes: interpolate the caches once per pixel and surface (the pixel's other samples there reuse it) or at every sample", kScene, "lookups",

@@ -22,9 +22,10 @@ struct CacheSettings {
     /// Interpolation needs at least this total weight; below it a new record is due. Default 0.3.
     float minWeight = 0.3f;
     bool neighborClamping = true; ///< Krivanek et al. 2006 (docs/algorithms.md §5.6), default on
-    /// --lookup-spread s: lookups weigh a record as if its radius were s R (placement's coverage keeps R), so that
-    /// more records blend and their noise shows less (docs/algorithms.md §5.7). Default 1.5 (tools/error_split.py
-    /// runs of 2026-12-20, every shipped scene: relMSE and FLIP 0-14% lower than at 1; 2 blurs light on some).
+    /// --lookup-spread s: lookups weigh records as at accuracy a s, i.e. as if each reached s times as far in
+    /// distance and in normal (placement's coverage keeps a), so that more records blend and their noise shows less
+    /// (docs/algorithms.md §5.7). Default 1.5 (runs of 2026-12-20 on every shipped scene: relMSE and FLIP 0-14% lower
+    /// than at 1; 2 blurs light on some).
     float lookupSpread = 1.5f;
 };
 

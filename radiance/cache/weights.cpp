@@ -11,14 +11,14 @@ const EnumNames<WeightKind> &weightKindNames() {
 
 namespace {
 
-/// The two terms both weights are built from: the distance ratio |p - p_i| / (s R_i), s the spread, and the normal
-/// term sqrt(1 - n.n_i). False (the record weighs 0) for a record of no radius (0, or NaN: no division by zero) and
+/// The two terms both weights are built from, each divided by the spread s: the distance ratio |p - p_i| / R_i and the
+/// normal term sqrt(1 - n.n_i). False (the record weighs 0) for a record of no radius (0, or NaN: no division by zero) and
 /// where either term is NaN: a NaN must never read as "on the record" (Ward's cap would give it 1e6).
 bool weightTerms(const Point3f &p, const Normal3f &n, const RecordSupport &r, float spread, float &distance, float &normal) {
     if (!(r.radius > 0.0f)) return false;
     distance = (p - r.p).norm() / (spread * r.radius);
     const float c = n.dot(r.n);
-    normal = safeSqrt(1.0f - c);
+    normal = safeSqrt(1.0f - c) / spread;
     return !std::isnan(distance) && !std::isnan(c);
 }
 

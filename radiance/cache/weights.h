@@ -18,13 +18,14 @@ constexpr float kNormalTolerance = 0.12326f;
 /// Tabellion & Lamorlette 2004 (as in Krivanek & Gautron's book):
 /// w = 1 - kappa max(|p - p_i| / R_i, sqrt(1 - n.n_i) / sqrt(1 - cos 10deg)); records are used where w > 0.
 /// A record of radius 0 (or NaN) weighs 0 everywhere, as does a NaN distance or normal, as in weightWard.
-/// spread s: the distance counts in units of s R_i (lookups: CacheSettings::lookupSpread; docs/algorithms.md §5.7).
+/// spread s: both terms divided by s, i.e. the weight at kappa / s (lookups: CacheSettings::lookupSpread; docs/algorithms.md §5.7).
 float weightKappaMax(const Point3f &p, const Normal3f &n, const RecordSupport &r, float kappa, float spread = 1.0f);
 
 /// Ward 1988: w = 1 / (|p - p_i| / R_i + sqrt(1 - n.n_i)), used where w > 1/a; returned
 /// shifted as w - 1/a so that, as for weightKappaMax, a record is used where the value is > 0.
 /// Capped at 1e6 (a query exactly on the record). A record of radius 0 (or NaN), or a NaN distance ratio or normal,
 /// weighs 0 (never the cap).
+/// spread s: both terms divided by s, which scales the weight by s and its threshold to 1/(a s) (§5.7).
 float weightWard(const Point3f &p, const Normal3f &n, const RecordSupport &r, float accuracy, float spread = 1.0f);
 
 /// Ward 1988's "in front" test: the record lies in front of p's tangent plane

@@ -31,6 +31,8 @@ find_package(Imath REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# tinygltf: Debian's header (libtinygltf-dev); core/scene compiles its implementation itself (core/scene/CMakeLists.txt).
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

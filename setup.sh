@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake ninja-build pkg-config git ca-certificates
           libembree-dev libeigen3-dev libopenexr-dev libimath-dev libtinyobjloader-dev
-          catch2 libtbb-dev nlohmann-json3-dev libstb-dev
+          catch2 libtbb-dev nlohmann-json3-dev libstb-dev libtinygltf-dev
           python3 python3-venv libllvm19 clang libclang-rt-14-dev
           chromium chromium-driver)
 

@@ -12,8 +12,10 @@ namespace trc {
 const MaterialFactory &materialTable();
 
 /// core/scene's loaders with trc's materials.
-inline Scene loadScene(const std::string &path) { return loadScene(path, materialTable()); }
-inline Scene parseScene(const std::string &jsonText, const std::string &path) { return parseScene(jsonText, path, materialTable()); }
+inline Scene loadScene(const std::string &path, const SceneOptions &options = {}) { return loadScene(path, materialTable(), options); }
+inline Scene parseScene(const std::string &jsonText, const std::string &path, const SceneOptions &options = {}) {
+    return parseScene(jsonText, path, materialTable(), options);
+}
 inline ObjMesh loadObj(const std::string &path) { return loadObj(path, materialTable()); }
 
 } // namespace trc

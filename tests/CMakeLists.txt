@@ -24,6 +24,7 @@ add_executable(trc_tests
   core/render/test_render.cpp
   core/scene/test_animation.cpp
   core/scene/test_camera.cpp
+  core/scene/test_gltf_loader.cpp
   core/scene/test_scene.cpp
   core/sh/test_sh_basis.cpp
   core/sh/test_sh_projection.cpp

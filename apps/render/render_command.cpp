@@ -237,7 +237,7 @@ static TemporalJob temporalJob(const RenderJob &job, const TemporalPlan &tempora
 int renderCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(renderCommandSpec(), argv);
     if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
-    const Scene scene = loadScene(args.positionals[0]);
+    const Scene scene = loadScene(args.positionals[0], sceneOptions(args));
     const RenderJob job = resolveRenderJob(scene, args);
     const Effects effects = analyzeEffects(scene);
     const RenderMode mode = concreteMode(job.mode, effects);

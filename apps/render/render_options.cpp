@@ -122,6 +122,15 @@ OptionValue frames() {
             [](const RenderJob &j) { return nlohmann::json::array({j.firstFrame, j.lastFrame}); }};
 }
 
+/// --fps: frames per second in (0, 1000].
+template <class Field> OptionValue framesPerSecond(Field field) {
+    return value(field, [](const OptionText &t) {
+        const double v = parseFloat(t.text, t.where);
+        if (!(v > 0.0 && v <= 1000.0)) throw InputError(t.where + ": must be in (0, 1000] (got '" + t.text + "')");
+        return v;
+    });
+}
+
 /// --resolution WxH.
 OptionValue resolution() {
     return {[](const OptionText &t, const Scene &, RenderJob &j) {
@@ -198,6 +207,10 @@ std::vector<RenderOption> makeRenderOptions() {
          "cache modes: draw the records of the last frame over its image (per frame: irradiance red, radiance blue; temporal: green long to red short life)",
          kCommandLine, nullptr, kRun, text([](auto &j) -> auto & { return j.debugRecords; })},
         {"frames", "A:B", "frames A through B inclusive, or one frame A", kScene, "frames", kResult, frames(), "all"},
+        {"fps", "F", "glTF scenes: sample the animations at F frames per second (frame f at the animations' start + f/F; the scene has "
+         "floor(duration * F) + 1 frames)", kCommandLine, "fps", kResult, framesPerSecond([](auto &j) -> auto & { return j.fps; })},
+        {"camera", "NAME", "glTF scenes: the camera (or camera node) of this name", kCommandLine, "camera", kResult,
+         text([](auto &j) -> auto & { return j.camera; }), "the first perspective camera"},
         {"resolution", "WxH", "image size", kCommandLine, "resolution", kResult, resolution(), "the scene's"},
         {"threads", "N", "render threads", kCommandLine, "threads", kRun, integer(0, 4096, [](auto &j) -> auto & { return j.threads; }), "0 = all cores"},
         {"seed", "S", "random seed; the same seed gives the same pixels", kScene, "seed", kResult, unsigned64([](auto &j) -> auto & { return j.render.seed; })},

@@ -80,6 +80,14 @@ void finish(RenderJob &job) {
 
 } // namespace
 
+SceneOptions sceneOptions(const ParsedArgs &args) {
+    RenderJob job;
+    const Scene none;
+    for (const char *name : {"fps", "camera"})
+        if (auto t = commandLineText(args, name, "trc render")) renderOption(name).value.parse(*t, none, job);
+    return SceneOptions{job.fps, job.camera};
+}
+
 RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {
     checkSceneKeys(scene);
     RenderJob job = sceneJob(scene);

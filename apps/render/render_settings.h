@@ -30,6 +30,8 @@ struct RenderJob {
     std::string recordsOut;   ///< interpolated temporal: run pass 1 only and write its records file here
     std::string recordsIn;    ///< interpolated temporal: shade --frames from this records file (pass 2 only)
     bool dryRun = false;      ///< print what the job is (JSON) and render nothing
+    double fps = 24.0;        ///< glTF scenes: the rate their animations are sampled at (SceneOptions::fps)
+    std::string camera;       ///< glTF scenes: the camera by name, empty = the first perspective one
 
     /// stats.json's "settings": every option the table gives a key there, with the threads the job runs on.
     nlohmann::json toJson(int effectiveThreads) const;
@@ -39,6 +41,9 @@ struct RenderJob {
 
 /// trc render's command line: the option table's (apps/render/render_options.h).
 const CommandSpec &renderCommandSpec();
+
+/// What loading the scene takes from the command line (--fps, --camera), read before the scene is.
+SceneOptions sceneOptions(const ParsedArgs &args);
 
 /// Resolves and validates every setting; throws InputError naming the option
 /// ("trc render: --spp: ...") or the scene key ("scene.json: render.spp: ...").

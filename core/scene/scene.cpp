@@ -3,6 +3,7 @@
 #include "core/util/content_hash.h"
 #include "core/util/error.h"
 #include "core/util/json_reader.h"
+#include "core/scene/gltf_loader.h"
 #include "core/scene/material_factory.h"
 #include "core/scene/obj_loader.h"
 
@@ -125,6 +126,7 @@ struct Context {
     std::map<std::string, int> materialIndex;
     std::string baseDir;
     std::vector<std::string> *warnings;
+    const SceneOptions &options;
 };
 
 void readMesh(const JsonReader &o, const JsonReader &meshKey, Object &obj, Context &ctx, bool hasMaterial) {
@@ -189,6 +191,39 @@ Object readObject(const JsonReader &o, Context &ctx) {
     return obj;
 }
 
+/// {"name": N, "gltf": FILE, "lights": bool}: the glTF file's meshes as objects "N/node", its materials as "N/material"
+/// and, unless "lights" is false, its point lights (docs/scene-format.md, "glTF in a JSON scene").
+void readGltfObject(const JsonReader &o, Context &ctx, std::map<std::string, size_t> &seen) {
+    o.expectObject({"name", "gltf", "lights"});
+    const std::string name = o.at("name").string();
+    const JsonReader file = o.at("gltf");
+    const std::string rel = file.string();
+    const std::string gltfPath = !rel.empty() && rel[0] == '/' ? rel : ctx.baseDir + rel;
+    const bool lights = o.has("lights") ? o.at("lights").boolean() : true;
+    GltfContent g;
+    try {
+        g = loadGltf(gltfPath, ctx.materials, ctx.options, false);
+    } catch (const InputError &e) {
+        file.fail(e.what());
+    }
+    const int offset = int(ctx.scene.materials.size());
+    for (Material &m : g.materials) {
+        m.name = name + "/" + m.name;
+        ctx.scene.materials.push_back(std::move(m));
+    }
+    for (Object &obj : g.objects) {
+        obj.name = name + "/" + obj.name;
+        for (int &m : obj.mesh.triangleMaterial) m += offset;
+        if (!seen.emplace(obj.name, seen.size()).second) o.at("name").fail("duplicate object name '" + obj.name + "'");
+        ctx.scene.objects.push_back(std::move(obj));
+    }
+    if (lights)
+        for (PointLight &l : g.lights) ctx.scene.lights.push_back(std::move(l));
+    for (const std::string &w : g.warnings) ctx.warnings->push_back(o.file() + ": " + file.path() + ": " + w);
+    ctx.scene.skippedDegenerateTriangles += g.skippedDegenerateTriangles;
+    ctx.scene.contentHash = hashBytes(&g.contentHash, sizeof g.contentHash, ctx.scene.contentHash);
+}
+
 PointLight readLight(const JsonReader &l) {
     l.expectObject({"type", "position", "intensity", "keys"});
     const std::string type = l.at("type").string();
@@ -214,7 +249,7 @@ std::string MaterialFactory::knownTypes() const {
     return s;
 }
 
-Scene parseScene(const std::string &jsonText, const std::string &path, const MaterialFactory &materials) {
+Scene parseScene(const std::string &jsonText, const std::string &path, const MaterialFactory &materials, const SceneOptions &options) {
     const nlohmann::json j = parseJsonText(jsonText, path);
     const JsonReader root(j, path);
     root.expectObject({"frames", "camera", "materials", "objects", "lights", "render"});
@@ -228,7 +263,9 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
     }
     readCamera(root.at("camera"), scene);
 
-    Context ctx{scene, materials, {}, directoryOf(path), &scene.warnings};
+    if (!options.camera.empty())
+        throw InputError(path + ": a camera is chosen by name (" + options.camera + ") only in a glTF scene; this JSON scene has its own");
+    Context ctx{scene, materials, {}, directoryOf(path), &scene.warnings, options};
     if (auto mats = root.find("materials")) {
         if (!mats->json().is_object()) mats->fail(std::string("expected an object of named materials, got ") + mats->json().type_name());
         for (auto it = mats->json().begin(); it != mats->json().end(); ++it) {
@@ -246,6 +283,10 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
     const JsonReader objects = root.at("objects");
     std::map<std::string, size_t> seen;
     for (size_t i = 0; i < objects.size(); ++i) {
+        if (objects[i].has("gltf")) {
+            readGltfObject(objects[i], ctx, seen);
+            continue;
+        }
         scene.objects.push_back(readObject(objects[i], ctx));
         if (!seen.emplace(scene.objects.back().name, i).second) objects[i].at("name").fail("duplicate object name '" + scene.objects.back().name + "'");
     }
@@ -258,13 +299,14 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
     return scene;
 }
 
-Scene loadScene(const std::string &path, const MaterialFactory &materials) {
+Scene loadScene(const std::string &path, const MaterialFactory &materials, const SceneOptions &options) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open scene file");
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad()) throw InputError(path + ": cannot read scene file");
-    return parseScene(text.str(), path, materials);
+    if (isGltfPath(path)) return gltfScene(text.str(), path, materials, options);
+    return parseScene(text.str(), path, materials, options);
 }
 
 } // namespace trc

@@ -76,11 +76,18 @@ struct Scene {
 
 struct MaterialFactory;
 
-/// Reads and validates a scene, making its materials with `materials` (brdf/material_table.h
-/// has trc's). Throws InputError with one line naming the file (and OBJ file) and the key or line at fault.
-Scene loadScene(const std::string &path, const MaterialFactory &materials);
+/// What the loaders need beyond the file: how glTF animations become frames (core/scene/gltf_loader.h).
+struct SceneOptions {
+    double fps = 24.0;       ///< glTF animations are sampled at this rate: frame f is time t0 + f / fps
+    std::string camera;      ///< a glTF scene's camera by name (camera or node); empty: the first perspective one
+};
 
-/// Same, from JSON text; `path` names the file in messages and anchors relative OBJ paths.
-Scene parseScene(const std::string &jsonText, const std::string &path, const MaterialFactory &materials);
+/// Reads and validates a scene, making its materials with `materials` (brdf/material_table.h
+/// has trc's): a trc JSON scene, or a glTF 2.0 file (.gltf, .glb; core/scene/gltf_loader.h).
+/// Throws InputError with one line naming the file (and OBJ or glTF file) and the key, JSON path or line at fault.
+Scene loadScene(const std::string &path, const MaterialFactory &materials, const SceneOptions &options = {});
+
+/// Same, from JSON text; `path` names the file in messages and anchors relative OBJ and glTF paths.
+Scene parseScene(const std::string &jsonText, const std::string &path, const MaterialFactory &materials, const SceneOptions &options = {});
 
 } // namespace trc

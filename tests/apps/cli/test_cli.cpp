@@ -151,6 +151,40 @@ TEST_CASE("bad input: one error line, exit status 2, nothing written", "[cli]") 
     }
 }
 
+TEST_CASE("trc render a glTF scene: --fps sets its frames; bad glTF input is one line, exit status 2, nothing written", "[cli][gltf]") {
+    test::TempDir dir;
+    const std::string scene = test::sourcePath("scenes/gltf/glossy-slide.gltf");
+    const std::string outDir = dir.file("gltf");
+    // Two seconds of animation at 2 frames per second: floor(2 * 2) + 1 = 5 frames.
+    const Run r = runTrc(dir, "render " + scene + " --mode pt --fps 2 --spp 1 --resolution 8x8 --bounces 1 --quiet --out " + outDir);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(std::filesystem::exists(outDir + "/frame_0004.exr"));
+    CHECK_FALSE(std::filesystem::exists(outDir + "/frame_0005.exr"));
+    const auto stats = nlohmann::json::parse(slurp(outDir + "/stats.json"));
+    CHECK(stats["settings"]["fps"] == 2.0);
+    CHECK(stats["frames"].size() == 5);
+
+    test::writeFile(dir.file("bad.gltf"), R"({"asset": {"version": "2.0"}, "extensionsRequired": ["EXT_meshopt_compression"]})");
+    test::writeFile(dir.file("ok.json"), R"({"camera": {"keys": [{"eye": [0, 0, 3], "target": [0, 0, 0]}]}, "objects": []})");
+    const std::string out = dir.file("never");
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"render " + dir.file("bad.gltf") + " --out " + out, "bad.gltf: /extensionsRequired/0: extension 'EXT_meshopt_compression'"},
+        {"info " + dir.file("bad.gltf"), "/extensionsRequired/0"},
+        {"render " + scene + " --fps 0 --out " + out, "--fps"},
+        {"render " + scene + " --camera nobody --out " + out, "/cameras: no camera or camera node named 'nobody'"},
+        {"render " + dir.file("ok.json") + " --camera main --out " + out, "only in a glTF scene"},
+    };
+    for (const auto &[args, part] : cases) {
+        INFO("trc " << args);
+        const Run bad = runTrc(dir, args);
+        CHECK(bad.status == 2);
+        CHECK(lines(bad.err) == 1);
+        CHECK(bad.err.find(part) != std::string::npos);
+        CHECK_FALSE(std::filesystem::exists(out));
+    }
+}
+
 TEST_CASE("--help lists every option with its default", "[cli]") {
     test::TempDir dir;
     const Run r = runTrc(dir, "render --help");

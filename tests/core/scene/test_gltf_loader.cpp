@@ -17,7 +17,6 @@
 
 using namespace trc;
 using test::GltfBuilder;
-using Catch::Approx;
 
 namespace {
 
@@ -69,6 +68,17 @@ GltfBuilder quadFile() {
     return g;
 }
 
+/// "animations": one animation of one sampler driving `path` of `node`.
+nlohmann::json animation(int in, int out, const std::string &interpolation, int node, const std::string &path) {
+    nlohmann::json sampler = {{"input", in}, {"output", out}, {"interpolation", interpolation}};
+    nlohmann::json target = {{"node", node}, {"path", path}};
+    nlohmann::json channel = {{"sampler", 0}, {"target", target}};
+    nlohmann::json a;
+    a["samplers"] = nlohmann::json::array({sampler});
+    a["channels"] = nlohmann::json::array({channel});
+    return nlohmann::json::array({a});
+}
+
 /// A file whose node "box" has a translation channel [0, 0, 0] -> [2, 0, 0] (values as given) over `times`.
 GltfBuilder animatedFile(const std::string &interpolation, const std::vector<float> &times, const std::vector<float> &values,
                          const std::string &path = "translation") {
@@ -76,8 +86,7 @@ GltfBuilder animatedFile(const std::string &interpolation, const std::vector<flo
     g.j["nodes"][0]["name"] = "box";
     const int in = g.scalars(times);
     const int out = path == "rotation" ? g.vec4(values) : g.vec3(values);
-    g.j["animations"] = {{{"samplers", {{{"input", in}, {"output", out}, {"interpolation", interpolation}}}},
-                          {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", path}}}}}}}}};
+    g.j["animations"] = animation(in, out, interpolation, 0, path);
     return g;
 }
 
@@ -310,7 +319,7 @@ TEST_CASE("glTF: an animated camera gets one key per frame; --camera picks one b
     g.node({{"name", "sideNode"}, {"camera", 1}, {"translation", {7, 0, 0}}});
     const int in = g.scalars({0, 1});
     const int out = g.vec3({0, 0, 5, 0, 0, 3});
-    g.j["animations"] = {{{"samplers", {{{"input", in}, {"output", out}}}}, {"channels", {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "translation"}}}}}}}}};
+    g.j["animations"] = animation(in, out, "LINEAR", 1, "translation");
     SceneOptions o;
     o.fps = 2;
     const Scene s = load(dir, g, o);
@@ -348,7 +357,7 @@ TEST_CASE("glTF: an animated point light moves with its node", "[gltf]") {
     GltfBuilder g = quadFile();
     const int in = g.scalars({0, 1});
     const int out = g.vec3({0, 0, 2, 4, 0, 2});
-    g.j["animations"] = {{{"samplers", {{{"input", in}, {"output", out}}}}, {"channels", {{{"sampler", 0}, {"target", {{"node", 2}, {"path", "translation"}}}}}}}}};
+    g.j["animations"] = animation(in, out, "LINEAR", 2, "translation");
     SceneOptions o;
     o.fps = 2;
     const Scene s = load(dir, g, o);
@@ -361,7 +370,9 @@ TEST_CASE("glTF: skins and morph targets render the rest pose with one warning e
     test::TempDir dir;
     GltfBuilder g = quadFile();
     g.j["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", 0}}};
-    g.j["skins"] = {{{"joints", {1}}}};
+    const std::vector<float> identity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    nlohmann::json skin = {{"joints", {1}}, {"inverseBindMatrices", g.accessor(identity, test::kFloat, "MAT4", 1)}}; // tinygltf asks for them
+    g.j["skins"] = nlohmann::json::array({skin});
     g.j["nodes"][0]["skin"] = 0;
     const Scene s = load(dir, g);
     CHECK(std::count_if(s.warnings.begin(), s.warnings.end(), [](const std::string &w) { return contains(w, "morph targets"); }) == 1);
@@ -502,7 +513,7 @@ TEST_CASE("glTF bad input: NaN in a vertex, an overflowing number in a transform
     text.replace(text.find("\"translation\""), 13, "\"scale\": [1e999, 1, 1], \"translation\"");
     const std::string inf = errorFor(dir, text);
     CHECK(contains(inf, "invalid JSON"));
-    CHECK(contains(inf, "line"));
+    CHECK(contains(inf, "number overflow parsing '1e999'"));
 }
 
 TEST_CASE("glTF bad input: NaN in an animation's output names its accessor", "[gltf][bad-input]") {

@@ -151,7 +151,7 @@ TEST_CASE("bad input: one error line, exit status 2, nothing written", "[cli]") 
     }
 }
 
-TEST_CASE("trc render a glTF scene: --fps sets its frames; bad glTF input is one line, exit status 2, nothing written", "[cli][gltf]") {
+TEST_CASE("trc render a glTF scene: --fps sets its frames, and bad glTF input is one line, exit status 2, nothing written", "[cli][gltf]") {
     test::TempDir dir;
     const std::string scene = test::sourcePath("scenes/gltf/glossy-slide.gltf");
     const std::string outDir = dir.file("gltf");

@@ -203,7 +203,7 @@ TEST_CASE("glTF: CUBICSPLINE is the Hermite curve with tangents scaled by the ke
     CHECK(tt.keys[1].value.translate.x() == Approx(1.4375f));
 }
 
-TEST_CASE("glTF: LINEAR rotation is the slerp: 45 degrees halfway from 0 to 90 about y; STEP holds", "[gltf]") {
+TEST_CASE("glTF: LINEAR rotation is the slerp, 45 degrees halfway from 0 to 90 about y, and STEP holds", "[gltf]") {
     test::TempDir dir;
     SceneOptions o;
     o.fps = 2;
@@ -312,7 +312,7 @@ TEST_CASE("glTF: the camera's eye, target, up and horizontal fov", "[gltf]") {
     CHECK(!s.camera.animated());
 }
 
-TEST_CASE("glTF: an animated camera gets one key per frame; --camera picks one by name", "[gltf]") {
+TEST_CASE("glTF: an animated camera gets one key per frame, and --camera picks one by name", "[gltf]") {
     test::TempDir dir;
     GltfBuilder g = quadFile();
     g.j["cameras"].push_back({{"name", "side"}, {"type", "perspective"}, {"perspective", {{"yfov", 1.0}, {"znear", 0.1}}}});
@@ -335,7 +335,7 @@ TEST_CASE("glTF: an animated camera gets one key per frame; --camera picks one b
     CHECK_THROWS_WITH(load(dir, g, o), Catch::Contains("/cameras") && Catch::Contains("nowhere"));
 }
 
-TEST_CASE("glTF: a KHR_lights_punctual point light, its position through the hierarchy; spot lights are skipped", "[gltf]") {
+TEST_CASE("glTF: a KHR_lights_punctual point light, its position through the hierarchy, and spot lights skipped", "[gltf]") {
     test::TempDir dir;
     GltfBuilder g = quadFile();
     g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 8}},

@@ -86,7 +86,7 @@ Container unpack(const std::string &bytes, bool binary, const Failer &fail) {
     if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) fail("", "not a GLB file (no 'glTF' header)");
     if (readU32(bytes, 4) != 2) fail("", "GLB version " + std::to_string(readU32(bytes, 4)) + " (trc reads version 2)");
     const size_t length = readU32(bytes, 8);
-    if (length > bytes.size()) fail("", "GLB header says " + std::to_string(length) + " bytes, the file has " + std::to_string(bytes.size()));
+    if (length < 20 || length > bytes.size()) fail("", "GLB header says " + std::to_string(length) + " bytes, the file has " + std::to_string(bytes.size()));
     const size_t jsonLength = readU32(bytes, 12);
     if (readU32(bytes, 16) != 0x4E4F534Au) fail("", "GLB: the first chunk is not JSON");
     if (jsonLength > length - 20) fail("", "GLB: the JSON chunk runs past the end of the file");
@@ -206,7 +206,7 @@ struct Loader {
         return size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) * size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
     }
 
-    /// Checks accessor `i` (referenced at `where`) and returns a pointer to element 0 and the stride; null for no bufferView (zeros).
+    /// Checks accessor `i` (referenced at `where`) and returns a pointer to its element 0 and the stride.
     const unsigned char *locate(int i, const std::string &where, int type, std::initializer_list<int> componentTypes, size_t &stride) const {
         if (i < 0 || size_t(i) >= m.accessors.size())
             fail(where, "accessor " + std::to_string(i) + " out of range (" + std::to_string(m.accessors.size()) + " accessors)");
@@ -219,7 +219,7 @@ struct Loader {
         if (a.count < 1 || a.count > (size_t(1) << 31)) fail(at + "/count", "expected 1 .. 2^31 elements (got " + std::to_string(a.count) + ")");
         const size_t elem = elementSize(a);
         stride = elem;
-        if (a.bufferView < 0) return nullptr;
+        if (a.bufferView < 0) fail(at + "/bufferView", "missing (accessors without a bufferView, zeros or sparse, are not supported)");
         if (size_t(a.bufferView) >= m.bufferViews.size())
             fail(at + "/bufferView", "bufferView " + std::to_string(a.bufferView) + " out of range (" + std::to_string(m.bufferViews.size()) + " bufferViews)");
         const tinygltf::BufferView &v = m.bufferViews[size_t(a.bufferView)];
@@ -254,7 +254,6 @@ struct Loader {
             fail(idx("/accessors", size_t(i)) + "/normalized", "an integer accessor here must be normalized (" + where + ")");
         const size_t n = size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
         std::vector<float> v(a.count * n, 0.0f);
-        if (!p) return v;
         for (size_t e = 0; e < a.count; ++e) {
             const unsigned char *q = p + e * stride;
             for (size_t c = 0; c < n; ++c) {
@@ -288,7 +287,6 @@ struct Loader {
                                         {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT}, stride);
         const tinygltf::Accessor &a = m.accessors[size_t(i)];
         std::vector<uint32_t> v(a.count, 0u);
-        if (!p) return v;
         for (size_t e = 0; e < a.count; ++e) {
             const unsigned char *q = p + e * stride;
             if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
@@ -478,9 +476,17 @@ struct Loader {
         return M;
     }
 
+    /// Node transforms evaluated so far, bounded so that no file takes more than a few seconds to sample.
+    mutable size_t transforms = 0;
+    static constexpr size_t kMaxTransforms = 20000000;
+
     Matrix4d world(int n, double t) const {
         Matrix4d W = Matrix4d::Identity();
-        for (int k = n; k >= 0; k = parent[size_t(k)]) W = local(k, t) * W;
+        for (int k = n; k >= 0; k = parent[size_t(k)]) {
+            if (++transforms > kMaxTransforms)
+                fail("/nodes", "more than " + std::to_string(kMaxTransforms) + " node transforms to evaluate (frames x moving nodes x hierarchy depth)");
+            W = local(k, t) * W;
+        }
         return W;
     }
 

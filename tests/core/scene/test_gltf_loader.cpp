@@ -477,6 +477,13 @@ TEST_CASE("glTF bad input: an accessor index out of range", "[gltf][bad-input]")
     CHECK(contains(msg, "out of range"));
 }
 
+TEST_CASE("glTF bad input: an accessor without a bufferView", "[gltf][bad-input]") {
+    test::TempDir dir;
+    GltfBuilder g = quadFile();
+    g.j["accessors"][0].erase("bufferView"); // zeros by the spec: trc refuses them (no sparse accessors either)
+    CHECK(contains(errorFor(dir, g.text()), "/accessors/0/bufferView"));
+}
+
 TEST_CASE("glTF bad input: an index beyond the vertex count", "[gltf][bad-input]") {
     test::TempDir dir;
     GltfBuilder g;

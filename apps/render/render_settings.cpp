@@ -10,7 +10,7 @@ namespace trc {
 const CommandSpec &renderCommandSpec() {
     static const CommandSpec spec = [] {
         CommandSpec s{"render",
-                      "SCENE.json [options]",
+                      "SCENE.json|SCENE.gltf|SCENE.glb [options]",
                       "Renders the frames of an animated scene to OUT/frame_NNNN.exr (linear RGB float, with\n"
                       "the denoiser layers albedo.R/G/B and normal.X/Y/Z), OUT/frame_NNNN.png (sRGB preview)\n"
                       "and OUT/stats.json. Options not given on the\n"

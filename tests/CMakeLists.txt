@@ -62,6 +62,9 @@ add_test(NAME layering_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SO
 # file refers to material outside the repository (tests/algorithm_refs.py); the checker itself catches a dangling reference.
 add_test(NAME algorithm_references COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/algorithm_refs.py ${PROJECT_SOURCE_DIR})
 add_test(NAME algorithm_references_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/algorithm_refs.py --self-test)
+# No TEST_CASE name holds a ';', which catch_discover_tests would split into pieces that run nothing (tests/test_names.py).
+add_test(NAME test_names COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_names.py ${PROJECT_SOURCE_DIR})
+add_test(NAME test_names_self_test COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_names.py --self-test)
 
 # The venv tests (TRC_PYTHON above).
 # Registered with or without the venv: without it they report "not run" (skipped), and under CI=true they fail.

@@ -192,6 +192,9 @@ struct Loader {
     SceneOptions options;
     GltfContent out;
 
+    Loader(const tinygltf::Model &model, Failer failer, const MaterialFactory &materials, SceneOptions opts)
+        : m(model), fail(std::move(failer)), factory(materials), options(std::move(opts)) {}
+
     static std::string typeName(int type) {
         switch (type) {
         case TINYGLTF_TYPE_SCALAR: return "SCALAR";
@@ -882,7 +885,7 @@ GltfContent parseGltf(const std::string &bytes, const std::string &path, const M
                            : gltf.LoadASCIIFromString(&model, &err, &warn, c.json.data(), unsigned(c.json.size()), base);
     if (!ok || !err.empty()) throw InputError(path + ": " + firstLine(err.empty() ? std::string("tinygltf could not read the file") : err));
 
-    Loader loader{model, fail, materials, options, {}};
+    Loader loader(model, fail, materials, options);
     loader.out.contentHash = hashString(bytes);
     for (const tinygltf::Buffer &b : model.buffers) loader.out.contentHash = hashBytes(b.data.data(), b.data.size(), loader.out.contentHash);
     loader.run(requireCamera);

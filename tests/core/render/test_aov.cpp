@@ -46,7 +46,7 @@ TEST_CASE("the albedo layer of a diffuse plane filling the view is its reflectan
     }
 }
 
-TEST_CASE("pixels whose samples escape have albedo and normal 0, the mean normal is not renormalized; an emitter seen directly has albedo 1", "[render][aov]") {
+TEST_CASE("pixels whose samples escape have albedo and normal 0, the mean normal is not renormalized, and an emitter seen directly has albedo 1", "[render][aov]") {
     // The plane covers x >= 0 only: the left columns look into nothing.
     const FrameResult r = renderPtFrame(planeScene(R"({"type": "diffuse", "albedo": [0.3, 0.3, 0.3]})", 0.0f), test::smallSettings(8, 8, 4, 1));
     for (int y = 0; y < 8; ++y) {

@@ -1,4 +1,4 @@
-// trc: the one executable. `trc render`, `trc info`, `trc diff`, `trc sh-table`, `trc bench`.
+// trc: the one executable. `trc render`, `trc info`, `trc export`, `trc diff`, `trc sh-table`, `trc bench`.
 // Exit status: 0 success, 2 bad input or usage, 1 internal error.
 #include "apps/cli/commands.h"
 
@@ -19,6 +19,7 @@ const char *kUsage =
     "commands:\n"
     "  render SCENE.json   render frames to EXR + PNG, with stats.json\n"
     "  info SCENE.json     describe a scene and the effects it calls for\n"
+    "  export SCENE        one frame of a scene (JSON or glTF) as a static trc JSON scene with OBJ meshes\n"
     "  diff A.exr B.exr    error of A against the reference B\n"
     "  compare SCENE.json  diffuse mode, radiance mode and a converged pt reference side by side, with errors\n"
     "  sh-table            Phong exponent and GGX alpha each SH order represents, and its rotation cost\n"
@@ -32,7 +33,7 @@ const char *kUsage =
 int main(int argc, char **argv) {
     using Command = int (*)(const std::vector<std::string> &);
     const std::map<std::string, Command> commands = {
-        {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"diff", trc::diffCommand},
+        {"render", trc::renderCommand}, {"info", trc::infoCommand}, {"export", trc::exportCommand}, {"diff", trc::diffCommand},
         {"compare", trc::compareCommand}, {"sh-table", trc::shTableCommand}, {"bench", trc::benchCommand}};
     if (argc < 2) {
         std::cerr << kUsage;
@@ -49,7 +50,7 @@ int main(int argc, char **argv) {
     }
     auto it = commands.find(name);
     if (it == commands.end()) {
-        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, diff, compare, sh-table, bench; see trc --help)\n";
+        std::cerr << "trc: unknown command '" << name << "' (commands: render, info, export, diff, compare, sh-table, bench; see trc --help)\n";
         return 2;
     }
     try {

@@ -19,6 +19,8 @@ public:
         : diffuse_(diffuse), specular_(specular), pSpecular_(specularLobeProbability(diffuse, specular)) {}
 
     Color3f diffuseReflectance() const final { return diffuse_; }
+    /// The specular lobe's colour as the material was made with it (trc export writes it back).
+    const Color3f &specularReflectance() const { return specular_; }
     bool isGlossy() const final { return (specular_ > 0.0f).any(); }
     /// diffuse + the specular lobe's directional albedo (tabulated on first use; docs/algorithms.md §7.5).
     Color3f directionalAlbedo(const Vector3f &wo) const final {

@@ -13,6 +13,7 @@ add_executable(trc_tests
   apps/render/test_records_file.cpp
   apps/render/test_resume.cpp
   apps/test_compare.cpp
+  apps/test_export.cpp
   brdf/test_brdf.cpp
   brdf/test_brdf_sampling.cpp
   brdf/test_sh_brdf.cpp

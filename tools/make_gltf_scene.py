@@ -2,6 +2,13 @@
 """Writes the shipped glTF 2.0 scene scenes/gltf/glossy-slide.gltf (docs/scene-format.md, "glTF").
 
     tools/make_gltf_scene.py [OUT.gltf]
+    tools/make_gltf_scene.py --big TRIANGLES OUT.gltf
+
+--big writes instead a load-time benchmark scene (docs/performance.md, "glTF load
+time"): one static sphere tessellated into about TRIANGLES triangles (32-bit
+indices, per-vertex normals) on a floor, lit by an emissive quad, with its buffer
+in OUT.bin beside OUT.gltf (1e6 triangles is 24 MB: keep it out of git,
+e.g. in /tmp or out/).
 
 A glossy gold sphere slides across a grey floor in front of a back wall, a red
 box turns beside it (a CUBICSPLINE rotation), a point light
@@ -21,7 +28,7 @@ import os
 import struct
 import sys
 
-FLOAT, U16 = 5126, 5123
+FLOAT, U16, U32 = 5126, 5123, 5125
 
 
 class Builder:
@@ -45,9 +52,10 @@ class Builder:
 
     def mesh(self, positions, normals, indices):
         flat = [c for p in positions for c in p]
+        wide = len(positions) > 65535
         return {"POSITION": self.accessor(flat, "f", FLOAT, "VEC3", len(positions), bounds=True),
                 "NORMAL": self.accessor([c for n in normals for c in n], "f", FLOAT, "VEC3", len(normals))}, \
-            self.accessor(indices, "H", U16, "SCALAR", len(indices))
+            self.accessor(indices, "I" if wide else "H", U32 if wide else U16, "SCALAR", len(indices))
 
 
 def quad(origin, u, v):
@@ -170,9 +178,70 @@ def build():
     }
 
 
+def build_big(triangles, bin_name):
+    """The load-time benchmark scene: a sphere of about `triangles` triangles; the buffer goes to bin_name."""
+    b = Builder()
+    rings = max(2, int(round(math.sqrt(triangles / 4.0))))
+    materials = [
+        {"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.6, 0.6, 0.58, 1], "metallicFactor": 0.0, "roughnessFactor": 1.0}},
+        {"name": "gold", "pbrMetallicRoughness": {"baseColorFactor": [1.0, 0.78, 0.34, 1], "metallicFactor": 1.0, "roughnessFactor": 0.35}},
+        {"name": "lamp", "emissiveFactor": [1.0, 0.95, 0.85], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 6.0}}},
+    ]
+    meshes = []
+    for name, geometry, material in (("floor", quad([-2, 0, 2], [4, 0, 0], [0, 0, -4]), 0),
+                                     ("ball", sphere(0.6, 2 * rings, rings), 1),
+                                     ("lamp", quad([-0.4, 2.2, -0.4], [0.8, 0, 0], [0, 0, 0.8]), 2)):
+        attributes, indices = b.mesh(*geometry)
+        meshes.append({"name": name, "primitives": [{"attributes": attributes, "indices": indices, "material": material}]})
+    nodes = [{"name": "floor", "mesh": 0}, {"name": "ball", "mesh": 1, "translation": [0.0, 0.6, 0.0]}, {"name": "lamp", "mesh": 2},
+             {"name": "camera", "camera": 0, "translation": [0.0, 1.3, 3.6], "rotation": quaternion([1, 0, 0], -14.0)}]
+    data = bytes(b.bin)
+    return {
+        "asset": {"version": "2.0", "generator": "trc tools/make_gltf_scene.py --big"},
+        "extensionsUsed": ["KHR_materials_emissive_strength"],
+        "scene": 0,
+        "scenes": [{"name": "big-sphere", "nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "cameras": [{"name": "main", "type": "perspective", "perspective": {"yfov": 0.75, "aspectRatio": 1.0, "znear": 0.05}}],
+        "accessors": b.accessors,
+        "bufferViews": b.views,
+        "buffers": [{"byteLength": len(data), "uri": os.path.basename(bin_name)}],
+    }, data
+
+
+def write_atomic(path, write):
+    tmp = path + ".tmp"
+    write(tmp)
+    os.replace(tmp, path)
+
+
 def main(argv):
+    if argv and argv[0] == "--big":
+        if len(argv) != 3 or not argv[1].isdigit() or int(argv[1]) < 16:
+            print("usage: tools/make_gltf_scene.py --big TRIANGLES OUT.gltf (TRIANGLES >= 16)", file=sys.stderr)
+            return 2
+        out = argv[2]
+        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+        bin_path = os.path.splitext(out)[0] + ".bin"
+        gltf, data = build_big(int(argv[1]), bin_path)
+
+        def write_bin(tmp):
+            with open(tmp, "wb") as f:
+                f.write(data)
+
+        def write_gltf(tmp):
+            with open(tmp, "w") as f:
+                json.dump(gltf, f, indent=1)
+                f.write("\n")
+
+        write_atomic(bin_path, write_bin)
+        write_atomic(out, write_gltf)
+        print(f"{out} ({sum(a['count'] for a in gltf['accessors'] if a['type'] == 'SCALAR') // 3} triangles, buffer {bin_path})")
+        return 0
     if len(argv) > 1 or (argv and argv[0].startswith("-")):
-        print("usage: tools/make_gltf_scene.py [OUT.gltf]", file=sys.stderr)
+        print("usage: tools/make_gltf_scene.py [OUT.gltf] | --big TRIANGLES OUT.gltf", file=sys.stderr)
         return 2
     out = argv[0] if argv else os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes", "gltf", "glossy-slide.gltf"))
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)

@@ -3,10 +3,13 @@
 
     tools/validate_reference.py [--quick] [--scenes A.json,B.json] [--frames 0,15]
         [--spp N] [--resolution WxH] [--bounces B] [--seed S] [--out DIR]
-        [--table FILE.md] [--trc PATH] [--variant V]
+        [--table FILE.md] [--trc PATH] [--variant V] [--export]
 
 Every (scene, frame) is rendered by trc (`trc render --mode pt`) and by Mitsuba 3
-(tools/mitsuba_scene.py) at the same resolution, spp and bounces. Each renderer
+(tools/mitsuba_scene.py) at the same resolution, spp and bounces. Mitsuba 3 reads no glTF and
+tools/mitsuba_scene.py reads trc JSON scenes only: for a glTF scene (.gltf, .glb), or any scene
+with --export, `trc export SCENE --frame F` writes the frame as a static trc JSON scene
+(OUT/export/NAME_fNNNN/scene.json) and Mitsuba renders that, while trc renders the original. Each renderer
 renders two independent halves of spp/2 samples (seeds S and S+1); their mean is
 the compared image and their difference measures the noise.
 
@@ -14,7 +17,8 @@ Options and defaults:
   --quick           64x64, 128 spp, noise-aware block tolerance (see below); this is
                     the ctest test (default: off = full run, 128x128, 1024 spp)
   --scenes LIST     comma-separated scene files (default: every scenes/*.json, Phong through
-                    the trcphong plugin (tools/mitsuba_phong.py), plus tests/scenes/*.json:
+                    the trcphong plugin (tools/mitsuba_phong.py), every scenes/gltf/*.gltf
+                    (through trc export), plus tests/scenes/*.json:
                     GGX variants of the glossy scenes that add point lights, moving emitters
                     and diffuse+GGX blends, and a Phong-only box)
   --frames LIST     comma-separated frames for every scene (default: 0 for a static
@@ -28,6 +32,7 @@ Options and defaults:
   --table FILE      the table as markdown (default: DIR/table.md)
   --trc PATH        trc executable (default: build/release/trc)
   --variant V       Mitsuba variant (default: llvm_ad_rgb)
+  --export          hand every scene to Mitsuba through `trc export` (default: glTF scenes only)
 
 Measures, per compared frame (luminance Y = 0.212671 R + 0.715160 G + 0.072169 B):
   blocks     share of 8x8 pixel blocks whose mean Y agrees, |Yt - Ym| <= tol_b * Ym
@@ -155,6 +160,38 @@ def render_trc(trc, scene, frame, spp, bounces, res, seed, out_dir):
     return ms.read_exr(os.path.join(out_dir, f"frame_{frame:04d}.exr")), seconds
 
 
+GLTF_SUFFIXES = (".gltf", ".glb")
+
+
+def is_gltf(scene):
+    return scene.lower().endswith(GLTF_SUFFIXES)
+
+
+def run_trc_tool(trc, args):
+    """stdout of `trc ARGS`; RuntimeError naming the command on failure."""
+    cmd = [trc] + args
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): {proc.stderr.strip()}")
+    return proc.stdout
+
+
+def trc_frame_count(trc, scene):
+    """The scene's frame count as trc reads it (`trc info --json`: glTF animations sampled at 24 fps)."""
+    try:
+        return int(json.loads(run_trc_tool(trc, ["info", scene, "--json"]))["frames"])
+    except RuntimeError as e:
+        raise ms.InputError(str(e))
+
+
+def export_frame(trc, scene, frame, out_root):
+    """`trc export` of one frame: the path of its static trc JSON scene."""
+    name = os.path.splitext(os.path.basename(scene))[0]
+    out_dir = os.path.join(out_root, "export", f"{name}_f{frame:04d}")
+    run_trc_tool(trc, ["export", scene, "--frame", str(frame), "--out", out_dir])
+    return os.path.join(out_dir, "scene.json")
+
+
 def render_mitsuba(scene, frame, spp, bounces, res, seed, variant, out_path):
     """Mitsuba render of one frame, written to out_path: (image, seconds)."""
     start = time.perf_counter()
@@ -170,19 +207,27 @@ def run_frame(args, scene, frame):
     name = os.path.splitext(os.path.basename(scene))[0]
     half = args.spp // 2
     trc_imgs, mi_imgs, t_trc, t_mi = [], [], 0.0, 0.0
+    # Mitsuba's half: the scene itself, or its frame exported as a static trc JSON scene (frame 0 of it).
+    mi_scene, mi_frame = scene, frame
+    if args.export or is_gltf(scene):
+        mi_scene, mi_frame = export_frame(args.trc, scene, frame, args.out), 0
+        try:
+            ms.check_supported(ms.load_scene(mi_scene), mi_scene)
+        except ms.InputError as e:
+            raise RuntimeError(str(e))
     for k in range(2):
         seed = args.seed + k
         img, sec = render_trc(args.trc, scene, frame, half, args.bounces, args.resolution, seed,
                               os.path.join(args.out, "trc", f"{name}_f{frame:04d}_s{seed}"))
         trc_imgs.append(img)
         t_trc += sec
-        img, sec = render_mitsuba(scene, frame, half, args.bounces, args.resolution, seed, args.variant,
+        img, sec = render_mitsuba(mi_scene, mi_frame, half, args.bounces, args.resolution, seed, args.variant,
                                   os.path.join(args.out, "mitsuba", f"{name}_frame_{frame:04d}_s{seed}.exr"))
         mi_imgs.append(img)
         t_mi += sec
     r = compare(trc_imgs, mi_imgs, args.quick)
     r.update({"scene": os.path.relpath(scene, ROOT) if scene.startswith(ROOT) else scene, "frame": frame,
-              "trc_seconds": t_trc, "mitsuba_seconds": t_mi})
+              "trc_seconds": t_trc, "mitsuba_seconds": t_mi, "mitsuba_scene": mi_scene})
     return r
 
 
@@ -225,14 +270,14 @@ def write_atomic(path, text):
 # ---------------------------------------------------------------- command line
 
 def default_scenes():
-    """Every shipped scene, then the validation scenes (check_args refuses any the converter cannot take)."""
+    """Every shipped scene (JSON, then glTF), then the validation scenes (check_args refuses any the converter cannot take)."""
     return sorted(glob.glob(os.path.join(ROOT, "scenes", "*.json"))) + \
+        sorted(glob.glob(os.path.join(ROOT, "scenes", "gltf", "*.gltf"))) + \
         sorted(glob.glob(os.path.join(ROOT, "tests", "scenes", "*.json")))
 
 
-def scene_frames(scene_path, frames, quick):
+def scene_frames(scene_path, frames, quick, count):
     """The frames to compare for one scene (checked against its frame count)."""
-    count = int(ms.load_scene(scene_path).get("frames", 1))
     if frames is None:
         picks = [0, count - 1] if quick else [0, (count - 1) // 2, count - 1]
         return sorted(set(picks))
@@ -268,6 +313,8 @@ def build_parser():
     p.add_argument("--trc", default=os.path.join(ROOT, "build", "release", "trc"),
                    help="trc executable (default: build/release/trc)")
     p.add_argument("--variant", default=ms.DEFAULT_VARIANT, help=f"Mitsuba variant (default: {ms.DEFAULT_VARIANT})")
+    p.add_argument("--export", action="store_true",
+                   help="hand every scene to Mitsuba through trc export (default: glTF scenes only)")
     return p
 
 
@@ -284,8 +331,13 @@ def check_args(args):
     scenes = args.scenes or default_scenes()
     plan = []
     for s in scenes:
-        ms.check_supported(ms.load_scene(s), s)
-        plan += [(s, f) for f in scene_frames(s, args.frames, args.quick)]
+        if is_gltf(s):  # trc reads it; the converter checks each frame's export (run_frame)
+            count = trc_frame_count(args.trc, s)
+        else:
+            scene = ms.load_scene(s)
+            ms.check_supported(scene, s)
+            count = int(scene.get("frames", 1))
+        plan += [(s, f) for f in scene_frames(s, args.frames, args.quick, count)]
     return plan
 
 

@@ -9,6 +9,7 @@ namespace trc {
 
 int renderCommand(const std::vector<std::string> &args);
 int infoCommand(const std::vector<std::string> &args);
+int exportCommand(const std::vector<std::string> &args);
 int diffCommand(const std::vector<std::string> &args);
 int shTableCommand(const std::vector<std::string> &args);
 int compareCommand(const std::vector<std::string> &args);

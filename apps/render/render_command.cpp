@@ -237,7 +237,9 @@ static TemporalJob temporalJob(const RenderJob &job, const TemporalPlan &tempora
 int renderCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(renderCommandSpec(), argv);
     if (printHelpIfAsked(renderCommandSpec(), args)) return 0;
+    const Timer tLoad;
     const Scene scene = loadScene(args.positionals[0], sceneOptions(args));
+    const double loadSeconds = tLoad.seconds();
     const RenderJob job = resolveRenderJob(scene, args);
     const Effects effects = analyzeEffects(scene);
     const RenderMode mode = concreteMode(job.mode, effects);
@@ -310,6 +312,8 @@ int renderCommand(const std::vector<std::string> &argv) {
                                 {"effects", effects.toJson()},
                                 {"materials", materialNames(scene)},
                                 {"seconds_shading_plan", planSeconds},
+                                {"seconds_scene_load", loadSeconds},
+                                {"seconds_bvh_build", accel.buildSeconds()},
                                 {"frames", nlohmann::json::array()}};
         if (cached) stats["temporal"] = {{"mode", temporalModeNames().name(temporal.mode)}, {"never_expire", temporal.neverExpire}, {"max_lifespan", maxLifespanJson(maxLifespanFor(job.temporal, temporal.mode))}, {"why", temporal.why}};
         const int resumeAt = saved ? std::max(job.firstFrame, saved->nextFrame) : job.firstFrame;

@@ -1,6 +1,7 @@
 #include "core/render/accel.h"
 
 #include "core/render/ray_timing.h"
+#include "core/util/timer.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -54,6 +55,7 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("cannot create Embree device");
     rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+    const Timer build;
     // A scene where nothing moves is one world-space BVH. Otherwise every object is its
     // own model-space scene, instanced with its transform at the current frame.
     // (Measured with trc bench pt: flattening the static cornell-box gives 1.3x the
@@ -89,6 +91,7 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
     inverses_.resize(scene.objects.size());
     placements_.resize(scene.objects.size());
     setFrame(0.0f);
+    buildSeconds_ = build.seconds();
 }
 
 Accel::~Accel() {

@@ -56,6 +56,8 @@ public:
     /// World-space bounding box of the scene at this frame.
     const Eigen::AlignedBox3f &bounds() const { return bounds_; }
     const Scene &scene() const { return scene_; }
+    /// Wall seconds the constructor spent building Embree's BVHs (geometry buffers, every commit, the first top level).
+    double buildSeconds() const { return buildSeconds_; }
 
 private:
     void fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const;
@@ -68,6 +70,7 @@ private:
     std::vector<Similarity> transforms_, inverses_;
     std::vector<Placement> placements_;
     float frame_ = -1.0f, sceneScale_ = 1.0f;
+    double buildSeconds_ = 0.0;
     bool committed_ = false; ///< the top level has been built once
     Eigen::AlignedBox3f bounds_;
 };

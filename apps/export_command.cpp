@@ -1,0 +1,197 @@
+// `trc export SCENE --frame F --out DIR`: one frame of a scene (JSON or glTF) as a
+// static trc JSON scene: DIR/scene.json and DIR/meshes/NAME.obj, every object in world
+// space at frame F, the camera and point lights at F, frames 1, the render block.
+// tools/validate_reference.py hands the result to tools/mitsuba_scene.py, which reads
+// trc JSON scenes only. Materials are written back from their BSDFs' parameters
+// (brdf/: Diffuse::albedo, DiffuseSpecularBsdf's diffuse and specular, GGX::alpha,
+// Phong::exponent), so MTL and glTF materials come out as trc's own types.
+#include "apps/cli/commands.h"
+#include "apps/cli/options.h"
+#include "apps/render/render_options.h"
+#include "apps/render/render_settings.h"
+
+#include "brdf/diffuse.h"
+#include "brdf/ggx.h"
+#include "brdf/material_table.h"
+#include "brdf/phong.h"
+
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+
+namespace trc {
+
+namespace {
+
+const CommandSpec &exportSpec() {
+    static const CommandSpec spec = [] {
+        CommandSpec s{"export",
+                      "SCENE --out DIR [--frame F] [--fps F] [--camera NAME]",
+                      "Writes frame F of a scene (trc JSON or glTF) as a one-frame trc JSON scene:\n"
+                      "DIR/scene.json and one OBJ per object and material, DIR/meshes/NAME.obj, in world\n"
+                      "space at frame F (spheres stay spheres, with their world centre and radius); the\n"
+                      "materials by their trc parameters, the camera and point lights at F, the render\n"
+                      "block. `trc render DIR/scene.json --mode pt` renders the pixels of the scene's\n"
+                      "frame F (up to float rounding: the geometry is placed before the BVH is built).",
+                      {{"out", "DIR", "", "output directory (required)"}, {"frame", "F", "0", "the frame to export"}},
+                      1};
+        for (const char *name : {"fps", "camera"}) s.options.push_back(optionSpec(renderOption(name)));
+        return s;
+    }();
+    return spec;
+}
+
+nlohmann::json vec(const Vector3f &v) { return {v.x(), v.y(), v.z()}; }
+
+/// A file-name-safe stem: letters, digits, '-', '_' and '.'; anything else becomes '_'.
+std::string safeStem(const std::string &name) {
+    std::string s;
+    for (char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+    return s.empty() || s[0] == '.' ? "_" + s : s;
+}
+
+/// `base`, or base#2, base#3 ... : the first not in `used` (which it joins).
+std::string unique(const std::string &base, std::set<std::string> &used, const std::string &sep) {
+    std::string name = base;
+    for (int k = 2; !used.insert(name).second; ++k) name = base + sep + std::to_string(k);
+    return name;
+}
+
+/// A material as a trc JSON "materials" entry, from what its BSDF holds.
+nlohmann::json materialJson(const Material &m) {
+    if (m.isEmitter()) return {{"type", "emitter"}, {"radiance", vec(m.radiance)}};
+    if (auto *d = dynamic_cast<const Diffuse *>(m.bsdf.get())) return {{"type", "diffuse"}, {"albedo", vec(d->albedo())}};
+    if (auto *g = dynamic_cast<const GGX *>(m.bsdf.get()))
+        return {{"type", "ggx"}, {"diffuse", vec(g->diffuseReflectance())}, {"specular", vec(g->specularReflectance())}, {"alpha", g->alpha()}};
+    if (auto *p = dynamic_cast<const Phong *>(m.bsdf.get()))
+        return {{"type", "phong"}, {"diffuse", vec(p->diffuseReflectance())}, {"specular", vec(p->specularReflectance())}, {"exponent", p->exponent()}};
+    throw InputError("material '" + m.name + "' (type " + m.type + ") has no trc JSON form to export");
+}
+
+void appendf(std::string &out, const char *fmt, float a, float b, float c, const char *tag) {
+    char buf[128];
+    const int n = std::snprintf(buf, sizeof buf, fmt, tag, double(a), double(b), double(c));
+    out.append(buf, size_t(n));
+}
+
+/// The triangles of `mesh` whose material is `material`, placed by `world`, as OBJ text
+/// (positions with 9 significant digits, which round-trip a float; normals when the mesh has them).
+std::string objText(const TriangleMesh &mesh, int material, const Similarity &world, const std::string &comment) {
+    std::vector<int> remap(mesh.positions.size(), -1);
+    std::vector<int> used;
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+        if (mesh.triangleMaterial[t] != material) continue;
+        for (int k = 0; k < 3; ++k) {
+            const int v = mesh.triangles[t][k];
+            if (remap[size_t(v)] < 0) {
+                remap[size_t(v)] = int(used.size()) + 1;
+                used.push_back(v);
+            }
+        }
+    }
+    const bool normals = !mesh.normals.empty();
+    std::string out = "# " + comment + "\n";
+    out.reserve(used.size() * (normals ? 80 : 40) + mesh.triangles.size() * 30);
+    for (int v : used) {
+        const Point3f p = world.point(mesh.positions[size_t(v)]);
+        appendf(out, "%s %.9g %.9g %.9g\n", p.x(), p.y(), p.z(), "v");
+    }
+    if (normals)
+        for (int v : used) {
+            // Unnormalized like the interpolation trc does before it normalizes: rotation only (uniform scale).
+            const Vector3f n = world.rotation * mesh.normals[size_t(v)];
+            appendf(out, "%s %.9g %.9g %.9g\n", n.x(), n.y(), n.z(), "vn");
+        }
+    char buf[96];
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+        if (mesh.triangleMaterial[t] != material) continue;
+        const int a = remap[size_t(mesh.triangles[t][0])], b = remap[size_t(mesh.triangles[t][1])], c = remap[size_t(mesh.triangles[t][2])];
+        const int n = normals ? std::snprintf(buf, sizeof buf, "f %d//%d %d//%d %d//%d\n", a, a, b, b, c, c)
+                              : std::snprintf(buf, sizeof buf, "f %d %d %d\n", a, b, c);
+        out.append(buf, size_t(n));
+    }
+    return out;
+}
+
+} // namespace
+
+int exportCommand(const std::vector<std::string> &argv) {
+    const ParsedArgs args = parseArgs(exportSpec(), argv);
+    if (printHelpIfAsked(exportSpec(), args)) return 0;
+    const auto outArg = args.get("out");
+    if (!outArg || outArg->empty()) throw InputError("trc export: --out DIR is required");
+    const Scene scene = loadScene(args.positionals[0], sceneOptions(args));
+    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    const int frame = args.has("frame") ? parseInt(*args.get("frame"), "trc export: --frame", 0, scene.frames - 1) : 0;
+    const float t = float(frame);
+
+    // Everything is decided before anything is written: bad input leaves no file.
+    nlohmann::json materials = nlohmann::json::object();
+    std::vector<std::string> materialName(scene.materials.size());
+    std::set<std::string> usedMaterials;
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        materialName[i] = unique(scene.materials[i].name, usedMaterials, "#");
+        materials[materialName[i]] = materialJson(scene.materials[i]);
+    }
+    struct MeshFile {
+        std::string path, text;
+    };
+    std::vector<MeshFile> meshFiles;
+    std::set<std::string> usedStems, usedNames;
+    nlohmann::json objects = nlohmann::json::array();
+    for (const Object &o : scene.objects) {
+        const Similarity world = o.track.eval(t);
+        if (o.isSphere) {
+            objects.push_back({{"name", unique(o.name, usedNames, "#")},
+                               {"sphere", {{"center", vec(world.point(o.sphere.center))}, {"radius", o.sphere.radius * world.scale}}},
+                               {"material", materialName[size_t(o.material)]}});
+            continue;
+        }
+        // One object per material: trc JSON objects (and tools/mitsuba_scene.py) take one material each.
+        std::vector<int> mats;
+        for (int m : o.mesh.triangleMaterial)
+            if (std::find(mats.begin(), mats.end(), m) == mats.end()) mats.push_back(m);
+        for (int m : mats) {
+            const std::string name = unique(mats.size() == 1 ? o.name : o.name + "/" + scene.materials[size_t(m)].name, usedNames, "#");
+            const std::string stem = unique(safeStem(name), usedStems, "_");
+            meshFiles.push_back({"meshes/" + stem + ".obj", objText(o.mesh, m, world, "trc export: " + scene.path + " frame " + std::to_string(frame) + ", object " + name)});
+            objects.push_back({{"name", name}, {"mesh", meshFiles.back().path}, {"material", materialName[size_t(m)]}});
+        }
+    }
+    nlohmann::json lights = nlohmann::json::array();
+    for (const PointLight &l : scene.lights)
+        lights.push_back({{"type", "point"}, {"position", vec(l.track.eval(t).point(l.position))}, {"intensity", vec(l.intensity)}});
+    const CameraKey cam = scene.camera.eval(t);
+    nlohmann::json render = scene.renderDefaults;
+    render.erase("frames"); // the scene has one frame now
+    const nlohmann::json out = {{"frames", 1},
+                                {"camera",
+                                 {{"resolution", {scene.width, scene.height}},
+                                  {"fov", scene.fov},
+                                  {"keys", {{{"frame", 0}, {"eye", vec(cam.eye)}, {"target", vec(cam.target)}, {"up", vec(cam.up)}}}}}},
+                                {"materials", materials},
+                                {"objects", objects},
+                                {"lights", lights},
+                                {"render", render}};
+
+    const std::filesystem::path dir(*outArg);
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "meshes", ec);
+    if (ec) throw InputError("trc export: --out: cannot create " + (dir / "meshes").string() + ": " + ec.message());
+    for (const MeshFile &f : meshFiles) writeTextAtomically((dir / f.path).string(), f.text);
+    writeTextAtomically((dir / "scene.json").string(), out.dump(2) + "\n"); // last: a scene.json names only written meshes
+    std::cout << "trc export: " << scene.path << " frame " << frame << " -> " << (dir / "scene.json").string() << " (" << objects.size() << " objects, "
+              << meshFiles.size() << " OBJ files, " << lights.size() << " point lights)\n";
+    return 0;
+}
+
+} // namespace trc

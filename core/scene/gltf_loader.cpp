@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -103,8 +104,21 @@ Container unpack(const std::string &bytes, bool binary, const Failer &fail) {
     return c;
 }
 
+/// The value of each base64 digit (A-Z a-z 0-9 + /), -1 for every other byte.
+const signed char *base64Digits() {
+    static const auto table = [] {
+        std::array<signed char, 256> t;
+        t.fill(-1);
+        const char *digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(digits[i])] = static_cast<signed char>(i);
+        return t;
+    }();
+    return table.data();
+}
+
 /// Decoded size of base64 text, or -1 when it is not base64.
 long long base64Size(const std::string &s, size_t from) {
+    const signed char *digit = base64Digits();
     size_t n = 0, pad = 0;
     for (size_t i = from; i < s.size(); ++i) {
         const unsigned char ch = static_cast<unsigned char>(s[i]);
@@ -112,18 +126,76 @@ long long base64Size(const std::string &s, size_t from) {
             ++pad;
             continue;
         }
-        if (pad > 0 || !(std::isalnum(ch) || ch == '+' || ch == '/')) return -1;
+        if (pad > 0 || digit[ch] < 0) return -1;
         ++n;
     }
     if (pad > 2 || (n + pad) % 4 == 1) return -1;
     return (long long)(n * 6 / 8);
 }
 
+/// The bytes of base64 text that base64Size accepted (its base64Size bytes).
+std::vector<unsigned char> decodeBase64(const std::string &s, size_t from, size_t size) {
+    const signed char *digit = base64Digits();
+    std::vector<unsigned char> out;
+    out.reserve(size);
+    uint32_t acc = 0; // only its low 14 bits matter: it may wrap
+    int bits = 0;
+    for (size_t i = from; i < s.size(); ++i) {
+        const int v = digit[static_cast<unsigned char>(s[i])];
+        if (v < 0) break; // the padding
+        acc = (acc << 6) | uint32_t(v);
+        bits += 6;
+        if (bits >= 8) {
+            bits -= 8;
+            out.push_back(static_cast<unsigned char>(acc >> bits));
+        }
+    }
+    return out;
+}
+
+/// A .gltf file's base64 data URIs, decoded by precheck: tinygltf reads them as files of these names through
+/// readerCallbacks (its own decoder is a character-by-character string search, 5x the time of the whole load of
+/// the same buffer as a .bin file; docs/performance.md, "glTF load time"), from the JSON text with the URIs
+/// replaced by the names.
+struct DataUris {
+    std::string json;                                          ///< the rewritten JSON text; empty: none to replace
+    std::map<std::string, std::vector<unsigned char>> buffers; ///< by name
+    /// The buffer `path` (as tinygltf joins it to the base directory) names, or null.
+    const std::vector<unsigned char> *find(const std::string &path) const {
+        const size_t slash = path.find_last_of('/');
+        auto it = buffers.find(slash == std::string::npos ? path : path.substr(slash + 1));
+        return it == buffers.end() ? nullptr : &it->second;
+    }
+};
+
+/// A name no real file has: a control character starts it.
+std::string dataUriName(size_t buffer) { return "\x01trc-data-uri-" + std::to_string(buffer); }
+
+tinygltf::FsCallbacks readerCallbacks(const DataUris &uris) {
+    tinygltf::FsCallbacks fs;
+    fs.FileExists = [](const std::string &path, void *user) { return static_cast<const DataUris *>(user)->find(path) || tinygltf::FileExists(path, nullptr); };
+    fs.ExpandFilePath = [](const std::string &path, void *user) {
+        return static_cast<const DataUris *>(user)->find(path) ? path : tinygltf::ExpandFilePath(path, nullptr);
+    };
+    fs.ReadWholeFile = [](std::vector<unsigned char> *out, std::string *err, const std::string &path, void *user) {
+        if (const std::vector<unsigned char> *b = static_cast<const DataUris *>(user)->find(path)) {
+            *out = *b;
+            return true;
+        }
+        return tinygltf::ReadWholeFile(out, err, path, nullptr);
+    };
+    fs.WriteWholeFile = tinygltf::WriteWholeFile;
+    fs.user_data = const_cast<DataUris *>(&uris);
+    return fs;
+}
+
 const char *const kSupportedRequired[] = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
 
 /// What tinygltf would otherwise report without a JSON path, or not at all: syntax, required extensions, buffers.
-void precheck(const Container &c, const std::string &path, const Failer &fail) {
-    const nlohmann::json j = parseJsonText(c.json, path);
+/// Returns a .gltf file's base64 data URIs decoded (DataUris).
+DataUris precheck(const Container &c, const std::string &path, const Failer &fail) {
+    DataUris uris;
+    nlohmann::json j = parseJsonText(c.json, path);
     if (!j.is_object()) fail("", std::string("expected a glTF object, got ") + j.type_name());
     if (j.contains("extensionsRequired")) {
         const nlohmann::json &req = j["extensionsRequired"];
@@ -139,13 +211,13 @@ void precheck(const Container &c, const std::string &path, const Failer &fail) {
     if (!j.contains("asset") || !j["asset"].is_object() || !j["asset"].contains("version")) fail("/asset/version", "missing (a glTF 2.0 file has one)");
     const nlohmann::json &version = j["asset"]["version"];
     if (!version.is_string() || version.get<std::string>().rfind("2.", 0) != 0) fail("/asset/version", "expected \"2.0\", got " + version.dump());
-    if (!j.contains("buffers")) return;
-    const nlohmann::json &buffers = j["buffers"];
+    if (!j.contains("buffers")) return uris;
+    nlohmann::json &buffers = j["buffers"];
     if (!buffers.is_array()) fail("/buffers", "expected an array");
     const std::string base = directoryOf(path);
     for (size_t i = 0; i < buffers.size(); ++i) {
         const std::string where = idx("/buffers", i);
-        const nlohmann::json &b = buffers[i];
+        nlohmann::json &b = buffers[i];
         if (!b.is_object()) fail(where, "expected an object");
         if (!b.contains("byteLength") || !b["byteLength"].is_number_integer() || b["byteLength"].get<long long>() < 1)
             fail(where + "/byteLength", "expected an integer >= 1");
@@ -162,10 +234,15 @@ void precheck(const Container &c, const std::string &path, const Failer &fail) {
         if (uri.rfind("data:", 0) == 0) {
             const std::string prefixes[] = {"data:application/octet-stream;base64,", "data:application/gltf-buffer;base64,"};
             long long have = -1;
+            size_t from = 0;
             for (const std::string &p : prefixes)
-                if (uri.rfind(p, 0) == 0) have = base64Size(uri, p.size());
+                if (uri.rfind(p, 0) == 0) have = base64Size(uri, from = p.size());
             if (have < 0) fail(where + "/uri", "not a base64 data URI of type application/octet-stream or application/gltf-buffer");
             if (have != need) fail(where + "/byteLength", std::to_string(need) + " bytes, but its data URI holds " + std::to_string(have));
+            if (!c.binary) {
+                uris.buffers[dataUriName(i)] = decodeBase64(uri, from, size_t(have));
+                b["uri"] = dataUriName(i);
+            }
             continue;
         }
         if (uri.find("://") != std::string::npos) fail(where + "/uri", "'" + uri + "': only relative file paths and data URIs are read");
@@ -177,6 +254,8 @@ void precheck(const Container &c, const std::string &path, const Failer &fail) {
         if ((long long)size != need)
             fail(where + "/byteLength", std::to_string(need) + " bytes, but '" + file + "' has " + std::to_string(size) + " (they must match)");
     }
+    if (!uris.buffers.empty()) uris.json = j.dump();
+    return uris;
 }
 
 bool noImageLoader(tinygltf::Image *, const int, std::string *, std::string *, int, int, const unsigned char *, int, void *) {
@@ -874,20 +953,24 @@ GltfContent parseGltf(const std::string &bytes, const std::string &path, const M
     if (!(options.fps > 0.0 && options.fps <= 1000.0)) throw InputError(path + ": fps must be in (0, 1000] (got " + std::to_string(options.fps) + ")");
     const bool binary = lowerExtension(path) == ".glb";
     const Container c = unpack(bytes, binary, fail);
-    precheck(c, path, fail);
+    const DataUris uris = precheck(c, path, fail);
 
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(noImageLoader, nullptr);
+    if (!uris.buffers.empty()) gltf.SetFsCallbacks(readerCallbacks(uris));
+    const std::string &json = uris.buffers.empty() ? c.json : uris.json;
     tinygltf::Model model;
     std::string err, warn;
     const std::string base = directoryOf(path);
     const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char *>(bytes.data()), unsigned(bytes.size()), base)
-                           : gltf.LoadASCIIFromString(&model, &err, &warn, c.json.data(), unsigned(c.json.size()), base);
+                           : gltf.LoadASCIIFromString(&model, &err, &warn, json.data(), unsigned(json.size()), base);
     if (!ok || !err.empty()) throw InputError(path + ": " + firstLine(err.empty() ? std::string("tinygltf could not read the file") : err));
 
     Loader loader(model, fail, materials, options);
     loader.out.contentHash = hashString(bytes);
-    for (const tinygltf::Buffer &b : model.buffers) loader.out.contentHash = hashBytes(b.data.data(), b.data.size(), loader.out.contentHash);
+    for (const tinygltf::Buffer &b : model.buffers)
+        if (!uris.buffers.count(b.uri)) // a data URI's bytes are in the file's text, hashed above
+            loader.out.contentHash = hashBytes(b.data.data(), b.data.size(), loader.out.contentHash);
     loader.run(requireCamera);
     return std::move(loader.out);
 }

@@ -74,7 +74,7 @@ nlohmann::json materialJson(const Material &m) {
         return {{"type", "ggx"}, {"diffuse", vec(g->diffuseReflectance())}, {"specular", vec(g->specularReflectance())}, {"alpha", g->alpha()}};
     if (auto *p = dynamic_cast<const Phong *>(m.bsdf.get()))
         return {{"type", "phong"}, {"diffuse", vec(p->diffuseReflectance())}, {"specular", vec(p->specularReflectance())}, {"exponent", p->exponent()}};
-    throw InputError("material '" + m.name + "' (type " + m.type + ") has no trc JSON form to export");
+    throw InputError("trc export: material '" + m.name + "' (type " + m.type + ") has no trc JSON form to export");
 }
 
 void appendf(std::string &out, const char *fmt, float a, float b, float c, const char *tag) {

@@ -389,6 +389,24 @@ TEST_CASE("glTF: a buffer in a .bin file beside the .gltf", "[gltf]") {
     CHECK(s.name == "quad");
 }
 
+TEST_CASE("glTF: a buffer as a base64 data URI loads the same vertices as the same bytes in a .bin file", "[gltf]") {
+    // The loader decodes data URIs itself and serves them to tinygltf as files (docs/performance.md, "glTF load time").
+    test::TempDir dir;
+    const GltfBuilder g = quadFile();
+    test::writeFile(dir.file("quad.bin"), g.bin);
+    const Scene fromBin = loadScene(test::writeFile(dir.file("quad.gltf"), g.text("quad.bin")));
+    const Scene fromUri = loadScene(test::writeFile(dir.file("inline.gltf"), g.text()));
+    REQUIRE(fromUri.objects.size() == fromBin.objects.size());
+    for (size_t i = 0; i < fromBin.objects.size(); ++i) {
+        const TriangleMesh &a = fromBin.objects[i].mesh, &b = fromUri.objects[i].mesh;
+        REQUIRE(a.positions.size() == b.positions.size());
+        for (size_t v = 0; v < a.positions.size(); ++v) CHECK((a.positions[v].array() == b.positions[v].array()).all());
+        CHECK(a.triangles == b.triangles);
+    }
+    CHECK(fromUri.lights.size() == fromBin.lights.size());
+    CHECK(fromUri.contentHash != 0);
+}
+
 TEST_CASE("glTF in a JSON scene: its meshes, materials and lights join the scene's, named after the object", "[gltf]") {
     test::TempDir dir;
     GltfBuilder g = quadFile();

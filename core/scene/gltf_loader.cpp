@@ -154,9 +154,8 @@ std::vector<unsigned char> decodeBase64(const std::string &s, size_t from, size_
 }
 
 /// A .gltf file's base64 data URIs, decoded by precheck: tinygltf reads them as files of these names through
-/// readerCallbacks (its own decoder is a character-by-character string search, 5x the time of the whole load of
-/// the same buffer as a .bin file; docs/performance.md, "glTF load time"), from the JSON text with the URIs
-/// replaced by the names.
+/// readerCallbacks, from the JSON text with the URIs replaced by the names. (tinygltf's own decoder searches a
+/// string for every character: a third of the load time of a 1 M-triangle file; docs/performance.md, "glTF load time".)
 struct DataUris {
     std::string json;                                          ///< the rewritten JSON text; empty: none to replace
     std::map<std::string, std::vector<unsigned char>> buffers; ///< by name

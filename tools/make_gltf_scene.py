@@ -161,21 +161,25 @@ def build():
                      {"sampler": 2, "target": {"node": 3, "path": "rotation"}}],
     }]
     data = bytes(b.bin)
-    return {
-        "asset": {"version": "2.0", "generator": "trc tools/make_gltf_scene.py"},
-        "extensionsUsed": ["KHR_lights_punctual", "KHR_materials_emissive_strength"],
-        "extensions": {"KHR_lights_punctual": {"lights": [{"name": "warm", "type": "point", "color": [1.0, 0.9, 0.75], "intensity": 2.5}]}},
-        "scene": 0,
-        "scenes": [{"name": "glossy-slide", "nodes": list(range(len(nodes)))}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "cameras": [{"name": "main", "type": "perspective", "perspective": {"yfov": 0.75, "aspectRatio": 1.0, "znear": 0.05}}],
-        "animations": animations,
-        "accessors": b.accessors,
-        "bufferViews": b.views,
-        "buffers": [{"byteLength": len(data), "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode("ascii")}],
-    }
+    lights = {"KHR_lights_punctual": {"lights": [{"name": "warm", "type": "point", "color": [1.0, 0.9, 0.75], "intensity": 2.5}]}}
+    return document("glossy-slide", "", b, nodes, meshes, materials,
+                    "data:application/octet-stream;base64," + base64.b64encode(data).decode("ascii"), lights, animations)
+
+
+def document(scene, generator_flag, b, nodes, meshes, materials, uri, extensions=None, animations=None):
+    """The glTF document of one scene: its nodes, meshes and materials, one camera, b's accessors and views, one
+    buffer at uri; the extensions (KHR_lights_punctual's lights) and animations where given."""
+    doc = {"asset": {"version": "2.0", "generator": "trc tools/make_gltf_scene.py" + generator_flag},
+           "extensionsUsed": list(extensions or {}) + ["KHR_materials_emissive_strength"]}
+    if extensions:
+        doc["extensions"] = extensions
+    doc.update({"scene": 0, "scenes": [{"name": scene, "nodes": list(range(len(nodes)))}], "nodes": nodes, "meshes": meshes,
+                "materials": materials,
+                "cameras": [{"name": "main", "type": "perspective", "perspective": {"yfov": 0.75, "aspectRatio": 1.0, "znear": 0.05}}]})
+    if animations:
+        doc["animations"] = animations
+    doc.update({"accessors": b.accessors, "bufferViews": b.views, "buffers": [{"byteLength": len(bytes(b.bin)), "uri": uri}]})
+    return doc
 
 
 def build_big(triangles, bin_name):
@@ -195,20 +199,7 @@ def build_big(triangles, bin_name):
         meshes.append({"name": name, "primitives": [{"attributes": attributes, "indices": indices, "material": material}]})
     nodes = [{"name": "floor", "mesh": 0}, {"name": "ball", "mesh": 1, "translation": [0.0, 0.6, 0.0]}, {"name": "lamp", "mesh": 2},
              {"name": "camera", "camera": 0, "translation": [0.0, 1.3, 3.6], "rotation": quaternion([1, 0, 0], -14.0)}]
-    data = bytes(b.bin)
-    return {
-        "asset": {"version": "2.0", "generator": "trc tools/make_gltf_scene.py --big"},
-        "extensionsUsed": ["KHR_materials_emissive_strength"],
-        "scene": 0,
-        "scenes": [{"name": "big-sphere", "nodes": list(range(len(nodes)))}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "cameras": [{"name": "main", "type": "perspective", "perspective": {"yfov": 0.75, "aspectRatio": 1.0, "znear": 0.05}}],
-        "accessors": b.accessors,
-        "bufferViews": b.views,
-        "buffers": [{"byteLength": len(data), "uri": os.path.basename(bin_name)}],
-    }, data
+    return document("big-sphere", " --big", b, nodes, meshes, materials, os.path.basename(bin_name)), bytes(b.bin)
 
 
 def write_atomic(path, write):

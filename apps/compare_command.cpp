@@ -34,7 +34,7 @@ namespace {
 const CommandSpec &compareSpec() {
     static const CommandSpec spec = [] {
         CommandSpec s{"compare",
-                      "SCENE.json [options]",
+                      "SCENE.json|SCENE.gltf|SCENE.glb [options]",
                       "Renders the first frame of --frames in diffuse mode, in radiance mode and as a pt reference with\n"
                       "--ref-spp samples (cached in --ref-cache by scene content, frame, size, bounces, seed and spp).\n"
                       "Prints, per cache mode, the seconds (shading plan + frame), the irradiance and radiance records and\n"
@@ -309,7 +309,7 @@ void printReport(const Scene &scene, const RenderJob &job, const std::string &re
 int compareCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(compareSpec(), argv);
     if (printHelpIfAsked(compareSpec(), args)) return 0;
-    const Scene scene = loadScene(args.positionals[0]);
+    const Scene scene = loadScene(args.positionals[0], sceneOptions(args, "trc compare"));
     RenderJob job = resolveRenderJob(scene, args);
     if (!args.has("out")) job.outDir = "out/compare/" + scene.name;
     const int refSpp = parseInt(args.get("ref-spp").value_or("1024"), "trc compare: --ref-spp", 1, 1 << 20);

@@ -2,6 +2,7 @@
 #include "brdf/material_table.h"
 #include "apps/cli/options.h"
 #include "apps/render/render_options.h"
+#include "apps/render/render_settings.h"
 
 #include "radiance/plan/cache_plan.h"
 #include "radiance/plan/effects.h"
@@ -20,7 +21,7 @@ static const char *const kPlanOptions[] = {"sh-order", "sh-tolerance", "sh-order
 static const CommandSpec &infoSpec() {
     static const CommandSpec spec = [] {
         CommandSpec s{"info",
-                      "SCENE.json [--json] [--sh-order N] [--sh-tolerance T] [--sh-order-policy " + shOrderPolicyNames().list("|") + "]",
+                      "SCENE.json|SCENE.gltf|SCENE.glb [--json] [--fps F] [--camera NAME] [--sh-order N] [--sh-tolerance T] [--sh-order-policy " + shOrderPolicyNames().list("|") + "]",
                       "Describes a scene: objects, materials, lights, frames, the effects it calls for\n"
                       "(glossy materials, what moves, emitters), and the cache plan: per material,\n"
                       "irradiance records, radiance records of the lowest SH order within the band-limit\n"
@@ -28,6 +29,7 @@ static const CommandSpec &infoSpec() {
                       {{"json", "", "", "print JSON instead of text"}},
                       1};
         for (const char *name : kPlanOptions) s.options.push_back(optionSpec(renderOption(name)));
+        for (const char *name : kSceneLoadOptions) s.options.push_back(optionSpec(renderOption(name)));
         return s;
     }();
     return spec;
@@ -118,7 +120,7 @@ static void printText(const Scene &scene, const nlohmann::json &d) {
 int infoCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(infoSpec(), argv);
     if (printHelpIfAsked(infoSpec(), args)) return 0;
-    const Scene scene = loadScene(args.positionals[0]);
+    const Scene scene = loadScene(args.positionals[0], sceneOptions(args, "trc info"));
     for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
     RenderJob job;
     for (const char *name : kPlanOptions)

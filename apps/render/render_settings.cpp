@@ -80,11 +80,11 @@ void finish(RenderJob &job) {
 
 } // namespace
 
-SceneOptions sceneOptions(const ParsedArgs &args) {
+SceneOptions sceneOptions(const ParsedArgs &args, const char *command) {
     RenderJob job;
     const Scene none;
-    for (const char *name : {"fps", "camera"})
-        if (auto t = commandLineText(args, name, "trc render")) renderOption(name).value.parse(*t, none, job);
+    for (const char *name : kSceneLoadOptions)
+        if (auto t = commandLineText(args, name, command)) renderOption(name).value.parse(*t, none, job);
     return SceneOptions{job.fps, job.camera};
 }
 

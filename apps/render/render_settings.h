@@ -42,8 +42,11 @@ struct RenderJob {
 /// trc render's command line: the option table's (apps/render/render_options.h).
 const CommandSpec &renderCommandSpec();
 
-/// What loading the scene takes from the command line (--fps, --camera), read before the scene is.
-SceneOptions sceneOptions(const ParsedArgs &args);
+/// The render options that loading a scene takes (glTF animations: --fps, --camera): trc info and compare take them too.
+inline const char *const kSceneLoadOptions[] = {"fps", "camera"};
+
+/// What loading the scene takes from the command line (kSceneLoadOptions), read before the scene is; errors name command.
+SceneOptions sceneOptions(const ParsedArgs &args, const char *command = "trc render");
 
 /// Resolves and validates every setting; throws InputError naming the option
 /// ("trc render: --spp: ...") or the scene key ("scene.json: render.spp: ...").

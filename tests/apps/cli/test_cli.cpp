@@ -185,6 +185,25 @@ TEST_CASE("trc render a glTF scene: --fps sets its frames, and bad glTF input is
     }
 }
 
+TEST_CASE("trc info and trc compare sample a glTF scene's animation at --fps as trc render does", "[cli][gltf]") {
+    test::TempDir dir;
+    const std::string scene = test::sourcePath("scenes/gltf/glossy-slide.gltf");
+    // Two seconds of animation: floor(2 * 12) + 1 = 25 frames at 12 frames per second, 49 at the default 24.
+    const Run at12 = runTrc(dir, "info --json --fps 12 " + scene), at24 = runTrc(dir, "info --json " + scene);
+    INFO(at12.err << at24.err);
+    REQUIRE(at12.status == 0);
+    REQUIRE(at24.status == 0);
+    CHECK(nlohmann::json::parse(at12.out)["frames"] == 25);
+    CHECK(nlohmann::json::parse(at24.out)["frames"] == 49);
+    // compare renders the first frame of --frames: frame 30 exists at 24 fps and not at 12.
+    const std::string common = "compare " + scene + " --resolution 8x8 --spp 1 --ref-spp 2 --bounces 1 --quiet --frames 30 --ref-cache " +
+                               dir.file("cache") + " --out ";
+    CHECK(runTrc(dir, common + dir.file("c24")).status == 0);
+    const Run c12 = runTrc(dir, common + dir.file("c12") + " --fps 12");
+    CHECK(c12.status == 2);
+    CHECK(c12.err.find("--frames") != std::string::npos);
+}
+
 TEST_CASE("--help lists every option with its default", "[cli]") {
     test::TempDir dir;
     const Run r = runTrc(dir, "render --help");

@@ -24,8 +24,8 @@ struct CacheSettings {
     bool neighborClamping = true; ///< Krivanek et al. 2006 (docs/algorithms.md §5.6), default on
     /// --lookup-spread s: lookups weigh records as at accuracy a s, i.e. as if each reached s times as far in
     /// distance and in normal (placement's coverage keeps a), so that more records blend and their noise shows less
-    /// (docs/algorithms.md §5.7). Default 1.5 (runs of 2026-12-20 on every shipped scene: relMSE and FLIP 0-14% lower
-    /// than at 1; 2 blurs light on some).
+    /// (docs/algorithms.md §5.7). Default 1.5 (runs of 2026-12-20 on every shipped scene: relMSE 1-18% and FLIP 2-12%
+    /// lower than at 1; 2 blurs light on some).
     float lookupSpread = 1.5f;
 };
 
@@ -54,8 +54,9 @@ public:
             }
         }
         const uint32_t id = uint32_t(records_.size());
-        // Lookups see the records within their reach R a, the only ones that can weigh above 0 (a radius only
-        // shrinks later, under neighbor clamping); neighbor clamping needs those whose radius covers a point.
+        // Lookups see the records within their reach max(1, s) R a, the only ones that can weigh above 0 at the lookup
+        // spread s or at placement's 1 (a radius only shrinks later, under neighbor clamping); neighbor clamping needs
+        // those whose radius covers a point.
         octree_.insert(id, record.p, recordReach(record, kappa(), std::max(1.0f, settings_.lookupSpread)));
         if (settings_.neighborClamping) clampOctree_.insert(id, record.p, std::max(record.radius, record.unclampedRadius));
         records_.push_back(std::move(record));

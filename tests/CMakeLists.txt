@@ -19,6 +19,7 @@ add_executable(trc_tests
   brdf/test_sh_brdf.cpp
   core/image/test_flicker.cpp
   core/image/test_image.cpp
+  core/image/test_texture.cpp
   core/render/test_accel.cpp
   core/render/test_aov.cpp
   core/render/test_path_tracer.cpp
@@ -42,7 +43,8 @@ add_executable(trc_tests
   radiance/temporal/test_record_store.cpp
   radiance/temporal/test_serialization.cpp
   radiance/temporal/test_temporal.cpp)
-target_link_libraries(trc_tests PRIVATE trc_app Catch2::Catch2WithMain)
+# stb (stb_image_write) writes the PNGs and JPEGs test_texture.cpp decodes.
+target_link_libraries(trc_tests PRIVATE trc_app Catch2::Catch2WithMain PkgConfig::STB)
 # Mitsuba 3 reference checks (tools/*.py), run with the project's venv (setup.sh creates it).
 # TRC_PYTHON may point at another venv with the same requirements (tools/requirements.txt).
 set(TRC_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python of the tools venv (Mitsuba 3 tests)")

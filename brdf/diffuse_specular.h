@@ -26,6 +26,7 @@ public:
     Color3f directionalAlbedo(const Vector3f &wo) const final {
         // rho(wo) = rho_d + rho_s(wo): the two lobes' albedos add (docs/algorithms.md §7.5).
         if (!isGlossy()) return diffuse_;
+        if (sharedAlbedo_) return diffuse_ + specular_ * sharedAlbedo_->at(sharedParameter_, wo.z());
         std::call_once(specularAlbedoOnce_, [this] {
             specularAlbedo_ = std::make_unique<LobeAlbedoTable>([this](const Vector3f &wo, const Point2f &u) {
                 const Vector3f wi = sampleSpecular(wo, u);
@@ -38,6 +39,13 @@ public:
         return diffuse_ + specularAlbedo_->at(wo.z());
     }
 
+    /// Reads the specular lobe's albedo from `grid` at lobe parameter p (this BSDF's own) instead of tabulating it:
+    /// a textured material's per-point BSDFs share one grid (docs/algorithms.md §7.8). `grid` must outlive this BSDF.
+    void shareAlbedo(const LobeAlbedoGrid *grid, float p) {
+        sharedAlbedo_ = grid;
+        sharedParameter_ = p;
+    }
+
 protected:
     /// f and sampling density of the specular lobe alone, for wi and wo both above the surface.
     virtual Color3f evalSpecular(const Vector3f &wi, const Vector3f &wo, float &specularPdf) const = 0;
@@ -48,6 +56,8 @@ protected:
 
 private:
     float pSpecular_;
+    const LobeAlbedoGrid *sharedAlbedo_ = nullptr;
+    float sharedParameter_ = 0.0f;
     /// The specular lobe's directional albedo over cos(theta_o), made by the first directionalAlbedo().
     mutable std::once_flag specularAlbedoOnce_;
     mutable std::unique_ptr<LobeAlbedoTable> specularAlbedo_;

@@ -27,4 +27,19 @@ Color3f LobeAlbedoTable::at(float cosThetaO) const {
     return (1.0f - t) * nodes_[size_t(k)] + t * nodes_[size_t(k) + 1];
 }
 
+LobeAlbedoGrid::LobeAlbedoGrid(std::vector<std::shared_ptr<const Bsdf>> nodes, float logMin, float logStep)
+    : nodes_(std::move(nodes)), logMin_(logMin), logStep_(logStep) {}
+
+Color3f LobeAlbedoGrid::at(float p, float cosThetaO) const {
+    if (nodes_.empty()) return Color3f::Zero();
+    const float c = std::clamp(cosThetaO, 0.0f, 1.0f);
+    const Vector3f wo(std::sqrt(1.0f - c * c), 0.0f, c);
+    if (nodes_.size() == 1) return nodes_[0]->directionalAlbedo(wo);
+    // Linear in log p between the two nodes around p, clamped to the nodes' range (docs/algorithms.md §7.8).
+    const float x = std::clamp((std::log(p) - logMin_) / logStep_, 0.0f, float(nodes_.size() - 1));
+    const size_t k = std::min(size_t(x), nodes_.size() - 2);
+    const float t = x - float(k);
+    return (1.0f - t) * nodes_[k]->directionalAlbedo(wo) + t * nodes_[k + 1]->directionalAlbedo(wo);
+}
+
 } // namespace trc

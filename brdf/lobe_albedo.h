@@ -4,10 +4,12 @@
 // sampler (docs/algorithms.md §7.5). Deterministic: the same table every run.
 #pragma once
 
-#include "core/util/math.h"
+#include "core/scene/bsdf.h"
 
 #include <array>
 #include <functional>
+#include <memory>
+#include <vector>
 
 namespace trc {
 
@@ -30,6 +32,21 @@ public:
 
 private:
     std::array<Color3f, kNodes> nodes_;
+};
+
+/// A specular lobe's directional albedo at unit colour over its lobe parameter p (GGX alpha, Phong exponent), shared by
+/// a textured material's per-point BSDFs (docs/algorithms.md §7.8): unit-specular BSDFs at nodes p_k = exp(logMin + k logStep),
+/// each with its own table (built on first use), linear in log p between them and clamped to the nodes' range.
+class LobeAlbedoGrid {
+public:
+    LobeAlbedoGrid() = default;
+    LobeAlbedoGrid(std::vector<std::shared_ptr<const Bsdf>> nodes, float logMin, float logStep);
+    /// Unit-colour albedo of the lobe with parameter p toward cos(theta_o); zero for a grid without nodes.
+    Color3f at(float p, float cosThetaO) const;
+
+private:
+    std::vector<std::shared_ptr<const Bsdf>> nodes_;
+    float logMin_ = 0.0f, logStep_ = 1.0f;
 };
 
 } // namespace trc

@@ -16,6 +16,9 @@ inline Scene loadScene(const std::string &path, const SceneOptions &options = {}
 inline Scene parseScene(const std::string &jsonText, const std::string &path, const SceneOptions &options = {}) {
     return parseScene(jsonText, path, materialTable(), options);
 }
-inline ObjMesh loadObj(const std::string &path) { return loadObj(path, materialTable()); }
+inline ObjMesh loadObj(const std::string &path) {
+    TextureLibrary textures;
+    return loadObj(path, materialTable(), textures);
+}
 
 } // namespace trc

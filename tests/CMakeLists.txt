@@ -17,6 +17,7 @@ add_executable(trc_tests
   brdf/test_brdf.cpp
   brdf/test_brdf_sampling.cpp
   brdf/test_sh_brdf.cpp
+  brdf/test_textured_material.cpp
   core/image/test_flicker.cpp
   core/image/test_image.cpp
   core/image/test_texture.cpp
@@ -28,6 +29,7 @@ add_executable(trc_tests
   core/scene/test_camera.cpp
   core/scene/test_gltf_loader.cpp
   core/scene/test_scene.cpp
+  core/scene/test_scene_textures.cpp
   core/sh/test_sh_basis.cpp
   core/sh/test_sh_projection.cpp
   core/sh/test_sh_rotation.cpp
@@ -37,6 +39,7 @@ add_executable(trc_tests
   radiance/modes/test_hard_scenes.cpp
   radiance/modes/test_lookup_rate.cpp
   radiance/modes/test_placement.cpp
+  radiance/modes/test_textures.cpp
   radiance/plan/test_effects.cpp
   radiance/temporal/test_change_detection.cpp
   radiance/temporal/test_gather_update.cpp

@@ -17,8 +17,9 @@ namespace {
 constexpr char kMagic[] = "TRCCKPT\n", kJournalMagic[] = "TRCRECS\n", kRecordsMagic[] = "TRCPASS1";
 /// The format of both files. 2: the records journal has a format; the frame statistics in it are written field by field.
 /// 3: records keep their view and end value (change detection), and updates carry lifespans. 4: followed records'
-/// gather traces. 5: records by id, and each journal entry says which records were dropped before it.
-constexpr uint32_t kFormat = 5;
+/// gather traces. 5: records by id, and each journal entry says which records were dropped before it. 6: gather hits keep
+/// their texture coordinates.
+constexpr uint32_t kFormat = 6;
 constexpr uint64_t kJournalHeader = 20; ///< magic + format + generation
 
 /// A settings key as its CLI option: "rr_depth" -> "--rr-depth".

@@ -3,6 +3,7 @@
 #include "core/render/ray_timing.h"
 #include "core/util/timer.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -193,6 +194,9 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
         n = len > 0.0f ? Vector3f(n / len) : Vector3f::UnitZ();
         hit.p = pl.point(obj.sphere.center + obj.sphere.radius * n);
         hit.ng = hit.ns = pl.rotation * n;
+        // (phi / 2 pi, theta / pi) of the model-space normal, as Mitsuba 3's sphere (docs/algorithms.md §7.8).
+        const float phi = std::atan2(n.y(), n.x());
+        hit.uv = Point2f((phi < 0.0f ? phi + 2.0f * kPi : phi) * (0.5f * kInvPi), std::acos(std::clamp(n.z(), -1.0f, 1.0f)) * kInvPi);
         return;
     }
     const TriangleMesh &m = obj.mesh;
@@ -202,6 +206,7 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     hit.p = pl.point(w * p0 + u * p1 + v * p2);
     hit.ng = (pl.rotation * (p1 - p0).cross(p2 - p0)).normalized();
     hit.ns = hit.ng;
+    hit.uv = m.uvs.empty() ? Point2f(Point2f::Zero()) : Point2f(w * m.uvs[tri[0]] + u * m.uvs[tri[1]] + v * m.uvs[tri[2]]);
     if (!m.normals.empty()) {
         const Vector3f n = w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]];
         const float len = n.norm();

@@ -8,7 +8,7 @@ SampleAov firstHitAov(const ShadingPoint *sp) {
     aov.normal = sp->frame.n;
     aov.material = int(sp->materialIndex);
     // An emitter's pixel is its own radiance, nothing reflected: albedo 1, as OIDN takes a background (docs/algorithms.md §8.4).
-    aov.albedo = sp->material->isEmitter() ? Color3f(Color3f::Ones()) : sp->material->bsdf->directionalAlbedo(sp->woLocal);
+    aov.albedo = sp->material->isEmitter() ? Color3f(Color3f::Ones()) : sp->bsdf->directionalAlbedo(sp->woLocal);
     return aov;
 }
 

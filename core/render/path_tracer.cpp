@@ -25,7 +25,7 @@ Color3f radianceAt(const Accel &accel, const Emitters &emitters, const PathTrace
         // Continue along a BSDF sample. At the last bounce it only looks for emitters (MIS's BSDF half).
         const float uLobe = rng.nextFloat();
         const Point2f u(rng.nextFloat(), rng.nextFloat());
-        const BsdfSample bs = sp.material->bsdf->sample(sp.woLocal, u, uLobe);
+        const BsdfSample bs = sp.bsdf->sample(sp.woLocal, u, uLobe);
         if (!bs.valid()) break;
         const Vector3f wi = sp.frame.toWorld(bs.wi);
         if (wi.dot(sp.ng) <= 0.0f) break;

@@ -8,6 +8,7 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f
     sp.wo = wo;
     sp.materialIndex = size_t(scene.objects[hit.object].materialOf(hit.prim));
     sp.material = &scene.materials[sp.materialIndex];
+    sp.bsdf.bind(sp.material->bsdf.get(), sp.material->textured.get(), hit.uv);
     const bool flip = hit.ng.dot(wo) < 0.0f;
     sp.ng = flip ? Normal3f(-hit.ng) : hit.ng;
     sp.frame = Frame(flip ? Normal3f(-hit.ns) : hit.ns);
@@ -24,7 +25,7 @@ Color3f ShadingPoint::bsdfCosPdf(const Vector3f &wi, float &pdf) const {
     pdf = 0.0f;
     if (wi.dot(ng) <= 0.0f) return Color3f::Zero();
     const Vector3f wiL = frame.toLocal(wi);
-    return material->bsdf->evalPdf(wiL, woLocal, pdf) * std::max(0.0f, wiL.z());
+    return bsdf->evalPdf(wiL, woLocal, pdf) * std::max(0.0f, wiL.z());
 }
 
 Color3f ShadingPoint::bsdfCos(const Vector3f &wi) const {

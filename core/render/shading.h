@@ -17,6 +17,7 @@ struct ShadingPoint {
     Vector3f wo;              ///< toward the viewer, world space
     Vector3f woLocal;         ///< wo in the shading frame (the BSDF queries' wo)
     const Material *material = nullptr;
+    PointBsdf bsdf;           ///< the material's BSDF at this point (its textures' values here); null for emitters
     size_t materialIndex = 0; ///< of material in Scene::materials
 
     /// Offset origin for a ray leaving toward world direction d.

@@ -2,6 +2,7 @@
 
 #include "core/scene/gltf_sampler.h"
 #include "core/scene/material_factory.h"
+#include "core/scene/texture_library.h"
 #include "core/util/content_hash.h"
 #include "core/util/error.h"
 #include "core/util/json_reader.h"
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -257,9 +259,30 @@ DataUris precheck(const Container &c, const std::string &path, const Failer &fai
     return uris;
 }
 
-bool noImageLoader(tinygltf::Image *, const int, std::string *, std::string *, int, int, const unsigned char *, int, void *) {
-    return true; // textures are not modelled yet: images are not decoded
+/// Keeps an embedded image's encoded bytes (a GLB buffer view or a data URI): the loader decodes each
+/// with the encoding of the slot that uses it (sRGB colour, linear data). External images are read by the loader.
+bool keepEncodedImage(tinygltf::Image *image, const int, std::string *, std::string *, int, int, const unsigned char *bytes, int size, void *) {
+    image->image.assign(bytes, bytes + size);
+    image->width = image->height = -1; // not decoded
+    return true;
 }
+
+/// A URI's percent-escapes decoded (RFC 3986, as glTF URIs are written): "a%20b.png" is "a b.png".
+std::string percentDecoded(const std::string &uri) {
+    std::string out;
+    for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) && std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+            out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+        } else {
+            out += uri[i];
+        }
+    }
+    return out;
+}
+
+/// glTF sampler wrap codes (10497 REPEAT, 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT).
+TextureWrap wrapOf(int code) { return code == 33071 ? TextureWrap::ClampToEdge : code == 33648 ? TextureWrap::MirroredRepeat : TextureWrap::Repeat; }
 
 // ---- Accessors
 
@@ -593,6 +616,108 @@ struct Loader {
         return materialSlot[slot];
     }
 
+    // ---- Textures
+
+    std::map<std::pair<int, TextureEncoding>, std::shared_ptr<const Texture>> decoded;
+
+    /// The decoded image of texture `ti` (with `encoding`) and its sampler; `at` is the JSON path of the slot naming it.
+    std::shared_ptr<const Texture> texture(int ti, TextureEncoding encoding, const std::string &at, TextureSampler &sampler) {
+        if (ti < 0 || size_t(ti) >= m.textures.size()) fail(at + "/index", "texture " + std::to_string(ti) + " out of range (" + std::to_string(m.textures.size()) + " textures)");
+        const tinygltf::Texture &t = m.textures[size_t(ti)];
+        sampler = {};
+        if (t.sampler >= 0) {
+            if (size_t(t.sampler) >= m.samplers.size()) fail(idx("/textures", size_t(ti)) + "/sampler", "sampler " + std::to_string(t.sampler) + " out of range");
+            const tinygltf::Sampler &s = m.samplers[size_t(t.sampler)];
+            sampler.wrapS = wrapOf(s.wrapS);
+            sampler.wrapT = wrapOf(s.wrapT);
+            sampler.filter = s.magFilter == 9728 ? TextureFilter::Nearest : TextureFilter::Bilinear; // 9728 NEAREST; no mipmaps
+        }
+        const int src = t.source;
+        if (src < 0 || size_t(src) >= m.images.size()) fail(idx("/textures", size_t(ti)) + "/source", "image " + std::to_string(src) + " out of range (" + std::to_string(m.images.size()) + " images)");
+        auto [it, inserted] = decoded.try_emplace({src, encoding});
+        if (!inserted) return it->second;
+        const tinygltf::Image &image = m.images[size_t(src)];
+        const std::string where = fail.file + ": " + idx("/images", size_t(src));
+        std::vector<unsigned char> bytes = image.image;
+        if (bytes.empty()) {
+            if (image.uri.empty()) fail(idx("/images", size_t(src)), "no image data (no uri and no buffer view)");
+            if (image.uri.find("://") != std::string::npos) fail(idx("/images", size_t(src)) + "/uri", "'" + image.uri + "': only relative file paths and data URIs are read");
+            const std::string file = directoryOf(fail.file) + percentDecoded(image.uri);
+            std::ifstream in(file, std::ios::binary);
+            if (!in) fail(idx("/images", size_t(src)) + "/uri", "cannot open '" + file + "'");
+            bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+            out.contentHash = hashBytes(bytes.data(), bytes.size(), out.contentHash);
+        }
+        try {
+            it->second = std::make_shared<const Texture>(decodeTexture(bytes.data(), bytes.size(), encoding, where));
+        } catch (const InputError &) {
+            decoded.erase(it);
+            throw;
+        }
+        return it->second;
+    }
+
+    /// Warns once per slot that trc reads only texture coordinate set 0, and that texture transforms are ignored.
+    void checkTextureInfo(int texCoord, const tinygltf::ExtensionMap &ext, const std::string &at) {
+        if (texCoord != 0) out.warnings.push_back(fail.file + ": " + at + ": texCoord " + std::to_string(texCoord) + " read as 0 (trc reads TEXCOORD_0 only)");
+        if (ext.count("KHR_texture_transform")) out.warnings.push_back(fail.file + ": " + at + ": KHR_texture_transform ignored");
+    }
+
+    /// The metallic-roughness model's diffuse, specular and alpha at each texel (docs/algorithms.md §7.6, §7.8), registered
+    /// as textures under "#gltf/materials/N/..." and named in `j`: the base colour and metallic-roughness textures are read
+    /// at the texel centres of the larger, so at equal sizes the baked values are the model's at each texel exactly.
+    void bakeMetallicRoughness(int gi, const std::vector<double> &base, double metallic, double roughness, nlohmann::json &j) {
+        const tinygltf::Material &g = m.materials[size_t(gi)];
+        const tinygltf::PbrMetallicRoughness &pbr = g.pbrMetallicRoughness;
+        const std::string at = idx("/materials", size_t(gi)) + "/pbrMetallicRoughness";
+        TextureSampler baseSampler, mrSampler;
+        std::shared_ptr<const Texture> baseTex, mrTex;
+        if (pbr.baseColorTexture.index >= 0) {
+            checkTextureInfo(pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions, at + "/baseColorTexture");
+            baseTex = texture(pbr.baseColorTexture.index, TextureEncoding::Srgb, at + "/baseColorTexture", baseSampler);
+        }
+        if (pbr.metallicRoughnessTexture.index >= 0) {
+            checkTextureInfo(pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions, at + "/metallicRoughnessTexture");
+            mrTex = texture(pbr.metallicRoughnessTexture.index, TextureEncoding::Linear, at + "/metallicRoughnessTexture", mrSampler);
+        }
+        const int w = std::max(baseTex ? baseTex->width() : 1, mrTex ? mrTex->width() : 1);
+        const int h = std::max(baseTex ? baseTex->height() : 1, mrTex ? mrTex->height() : 1);
+        const TextureSampler sampler = baseTex ? baseSampler : mrSampler;
+        if (baseTex && mrTex && (baseSampler.wrapS != mrSampler.wrapS || baseSampler.wrapT != mrSampler.wrapT || baseSampler.filter != mrSampler.filter))
+            out.warnings.push_back(fail.file + ": " + at + ": the base colour and metallic-roughness textures' samplers differ; both read with the base colour's");
+        std::vector<Texel> diffuse, specular, alpha;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const Point2f uv((float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h));
+                const Texel b = baseTex ? baseTex->sample(uv, baseSampler) : Texel(Texel::Ones());
+                const Texel mr = mrTex ? mrTex->sample(uv, mrSampler) : Texel(Texel::Ones());
+                const float mt = float(metallic) * mr[2], r = float(roughness) * mr[1];
+                Texel d, s;
+                for (int c = 0; c < 3; ++c) {
+                    const float bc = float(base[size_t(c)]) * b[c];
+                    // docs/algorithms.md §7.6: diffuse = base (1 - metallic), F0 = mix(0.04, base, metallic), alpha = roughness^2.
+                    d[c] = bc * (1.0f - mt);
+                    s[c] = 0.04f * (1.0f - mt) + bc * mt;
+                }
+                d[3] = s[3] = 1.0f;
+                diffuse.push_back(d);
+                specular.push_back(s);
+                const float a = std::max(r * r, kGltfMinAlpha);
+                alpha.push_back(Texel(a, a, a, 1.0f));
+            }
+        const std::string key = "#gltf" + idx("/materials", size_t(gi));
+        auto entry = [&](const char *name, std::vector<Texel> &texels) {
+            textures.add(key + "/" + name, std::make_shared<const Texture>(w, h, std::move(texels)));
+            j[name] = {{"texture", key + "/" + name},
+                       {"encoding", "linear"},
+                       {"wrap", {textureWrapNames().name(sampler.wrapS), textureWrapNames().name(sampler.wrapT)}},
+                       {"filter", textureFilterNames().name(sampler.filter)}};
+        };
+        entry("diffuse", diffuse);
+        entry("specular", specular);
+        entry("alpha", alpha);
+    }
+
     Material makeMaterial(int gi) {
         // glTF's default material: base colour 1, metallic 1, roughness 1, no emission.
         std::vector<double> base = {1, 1, 1, 1}, emissive = {0, 0, 0};
@@ -627,12 +752,11 @@ struct Loader {
             auto slot = [&](int texture, const char *key) {
                 if (texture >= 0) slots += (slots.empty() ? "" : ", ") + std::string(key);
             };
-            slot(pbr.baseColorTexture.index, "baseColorTexture");
-            slot(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture");
             slot(g.normalTexture.index, "normalTexture");
-            slot(g.occlusionTexture.index, "occlusionTexture");
             slot(g.emissiveTexture.index, "emissiveTexture");
             if (!slots.empty()) out.warnings.push_back(fail.file + ": " + at + ": textures are not modelled yet; ignored: " + slots);
+            // Ambient occlusion is what trc's light transport computes; a baked occlusion map would count it twice.
+            if (g.occlusionTexture.index >= 0) out.warnings.push_back(fail.file + ": " + at + "/occlusionTexture: ignored (trc traces occlusion)");
         }
         nlohmann::json j;
         const Color3f radiance = Color3f(float(emissive[0]), float(emissive[1]), float(emissive[2])) * float(strength);
@@ -647,17 +771,21 @@ struct Loader {
                 specular.push_back(0.04f * (1.0f - mt) + float(base[size_t(c)]) * mt);
             }
             j = {{"type", "ggx"}, {"diffuse", diffuse}, {"specular", specular}, {"alpha", a}};
+            if (gi >= 0 && (m.materials[size_t(gi)].pbrMetallicRoughness.baseColorTexture.index >= 0 ||
+                            m.materials[size_t(gi)].pbrMetallicRoughness.metallicRoughnessTexture.index >= 0))
+                bakeMetallicRoughness(gi, base, metallic, roughness, j);
         }
         const std::string type = j["type"];
         auto reader = factory.readers.find(type);
         if (reader == factory.readers.end()) fail(at, "the material table has no '" + type + "' material");
-        Material mat = reader->second(JsonReader(j, fail.file, at));
+        Material mat = reader->second(JsonReader(j, fail.file, at), textures);
         mat.name = name;
         mat.type = type;
         return mat;
     }
 
     static constexpr float kGltfMinAlpha = 1e-3f;
+    TextureLibrary textures; ///< the file's images, baked into material parameters
 
     // ---- Meshes
 
@@ -674,9 +802,9 @@ struct Loader {
         const Matrix3d normalMatrix = L.inverse().transpose();
         const bool flip = det < 0.0; // a mirror: keep the counter-clockwise side the front
         TriangleMesh tm;
-        bool anyNormals = false, allNormals = true;
+        bool anyNormals = false, allNormals = true, anyUvs = false;
         struct Part {
-            std::vector<float> p, n;
+            std::vector<float> p, n, uv;
             std::vector<uint32_t> idx;
             int material;
         };
@@ -701,6 +829,15 @@ struct Loader {
                 if (part.n.size() != part.p.size())
                     fail(pat + "/attributes/NORMAL", std::to_string(part.n.size() / 3) + " normals for " + std::to_string(nv) + " positions");
             }
+            auto tex = prim.attributes.find("TEXCOORD_0");
+            if (tex != prim.attributes.end()) {
+                part.uv = floats(tex->second, pat + "/attributes/TEXCOORD_0", TINYGLTF_TYPE_VEC2, true);
+                if (part.uv.size() / 2 != nv)
+                    fail(pat + "/attributes/TEXCOORD_0", std::to_string(part.uv.size() / 2) + " texture coordinates for " + std::to_string(nv) + " positions");
+                for (float x : part.uv)
+                    if (!std::isfinite(x)) fail(idx("/accessors", size_t(tex->second)), "a texture coordinate is not finite (" + pat + "/attributes/TEXCOORD_0)");
+            }
+            anyUvs = anyUvs || !part.uv.empty();
             anyNormals = anyNormals || !part.n.empty();
             allNormals = allNormals && !part.n.empty();
             if (prim.indices >= 0) {
@@ -731,6 +868,8 @@ struct Loader {
                     // A zero normal in the file stays zero: the renderer then uses the geometric one.
                     tm.normals.push_back(n.norm() > 0.0 ? Normal3f(n.normalized().cast<float>()) : Normal3f(Normal3f::Zero()));
                 }
+                // A primitive without TEXCOORD_0 in a mesh with some reads (0, 0): its textures show their first texel.
+                if (anyUvs) tm.uvs.push_back(part.uv.empty() ? Point2f(Point2f::Zero()) : Point2f(part.uv[2 * v], part.uv[2 * v + 1]));
             }
             for (size_t t = 0; t + 2 < part.idx.size(); t += 3) {
                 Eigen::Vector3i tri(first + int(part.idx[t]), first + int(part.idx[t + 1]), first + int(part.idx[t + 2]));
@@ -955,7 +1094,7 @@ GltfContent parseGltf(const std::string &bytes, const std::string &path, const M
     const DataUris uris = precheck(c, path, fail);
 
     tinygltf::TinyGLTF gltf;
-    gltf.SetImageLoader(noImageLoader, nullptr);
+    gltf.SetImageLoader(keepEncodedImage, nullptr);
     if (!uris.buffers.empty()) gltf.SetFsCallbacks(readerCallbacks(uris));
     const std::string &json = uris.buffers.empty() ? c.json : uris.json;
     tinygltf::Model model;

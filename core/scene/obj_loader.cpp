@@ -8,6 +8,7 @@
 
 #include <fstream>
 #include <map>
+#include <tuple>
 
 namespace trc {
 
@@ -50,9 +51,12 @@ static uint64_t objFilesHash(const std::string &path, const std::string &mtlDir)
 
 static Color3f toColor(const tinyobj::real_t c[3]) { return Color3f(c[0], c[1], c[2]); }
 
-static MtlParameters mtlParameters(const tinyobj::material_t &m) {
+static MtlParameters mtlParameters(const tinyobj::material_t &m, const std::string &mtlDir) {
     MtlParameters p;
     p.name = m.name;
+    auto resolved = [&](const std::string &name) { return name.empty() || name[0] == '/' ? name : mtlDir + name; };
+    p.mapKd = resolved(m.diffuse_texname);
+    p.mapKs = resolved(m.specular_texname);
     p.kd = toColor(m.diffuse).max(0.0f);
     p.ks = toColor(m.specular).max(0.0f);
     p.ke = toColor(m.emission).max(0.0f);
@@ -60,7 +64,7 @@ static MtlParameters mtlParameters(const tinyobj::material_t &m) {
     return p;
 }
 
-ObjMesh loadObj(const std::string &path, const MaterialFactory &materials) {
+ObjMesh loadObj(const std::string &path, const MaterialFactory &materials, TextureLibrary &textures) {
     {
         std::ifstream probe(path);
         if (!probe) throw InputError(path + ": cannot open OBJ file");
@@ -78,23 +82,32 @@ ObjMesh loadObj(const std::string &path, const MaterialFactory &materials) {
         throw InputError(path + ": " + (err.empty() ? std::string("cannot parse OBJ file") : err));
     }
     const tinyobj::attrib_t &attrib = reader.GetAttrib();
-    const long nv = long(attrib.vertices.size() / 3), nn = long(attrib.normals.size() / 3);
+    const long nv = long(attrib.vertices.size() / 3), nn = long(attrib.normals.size() / 3), nt = long(attrib.texcoords.size() / 2);
 
     ObjMesh out;
     out.contentHash = objFilesHash(path, config.mtl_search_path);
-    for (const tinyobj::material_t &m : reader.GetMaterials()) out.mtlMaterials.push_back(materials.fromMtl(mtlParameters(m)));
+    for (const tinyobj::material_t &m : reader.GetMaterials()) {
+        MtlParameters mtl = mtlParameters(m, config.mtl_search_path);
+        mtl.file = path;
+        out.mtlMaterials.push_back(materials.fromMtl(mtl, textures));
+    }
 
-    std::map<std::pair<int, int>, int> vertexOf; // (position index, normal index) -> mesh vertex
+    std::map<std::tuple<int, int, int>, int> vertexOf; // (position, normal, texture coordinate index) -> mesh vertex
     auto vertex = [&](const tinyobj::index_t &idx, size_t face) {
         if (idx.vertex_index < 0 || idx.vertex_index >= nv)
             failAtFace(path, face, "face index " + std::to_string(idx.vertex_index + 1) + " out of range (" + std::to_string(nv) + " vertices)");
         if (idx.normal_index >= nn)
             failAtFace(path, face, "normal index " + std::to_string(idx.normal_index + 1) + " out of range (" + std::to_string(nn) + " normals)");
-        const int ni = idx.normal_index;
-        auto [it, inserted] = vertexOf.try_emplace({idx.vertex_index, ni}, int(out.mesh.positions.size()));
+        if (idx.texcoord_index >= nt)
+            failAtFace(path, face, "texture coordinate index " + std::to_string(idx.texcoord_index + 1) + " out of range (" + std::to_string(nt) + " coordinates)");
+        const int ni = idx.normal_index, ti = idx.texcoord_index;
+        auto [it, inserted] = vertexOf.try_emplace({idx.vertex_index, ni, ti}, int(out.mesh.positions.size()));
         if (inserted) {
             const float *v = &attrib.vertices[3 * size_t(idx.vertex_index)];
             out.mesh.positions.emplace_back(v[0], v[1], v[2]);
+            // OBJ's v grows upward from the image's bottom; trc's (glTF's) downward from its top (docs/algorithms.md §7.8).
+            const float *t = ti >= 0 ? &attrib.texcoords[2 * size_t(ti)] : nullptr;
+            out.mesh.uvs.emplace_back(t ? Point2f(t[0], 1.0f - t[1]) : Point2f(Point2f::Zero()));
             if (ni >= 0) {
                 const float *n = &attrib.normals[3 * size_t(ni)];
                 out.mesh.normals.emplace_back(n[0], n[1], n[2]);
@@ -105,7 +118,7 @@ ObjMesh loadObj(const std::string &path, const MaterialFactory &materials) {
         return it->second;
     };
 
-    bool anyNormal = false;
+    bool anyNormal = false, anyTexcoord = false;
     size_t face = 0;
     for (const tinyobj::shape_t &shape : reader.GetShapes()) {
         size_t offset = 0;
@@ -116,6 +129,7 @@ ObjMesh loadObj(const std::string &path, const MaterialFactory &materials) {
             for (size_t k = 0; k < count; ++k) {
                 v[k] = vertex(shape.mesh.indices[offset + k], face);
                 anyNormal = anyNormal || shape.mesh.indices[offset + k].normal_index >= 0;
+                anyTexcoord = anyTexcoord || shape.mesh.indices[offset + k].texcoord_index >= 0;
             }
             offset += count;
             for (size_t k = 1; k + 1 < count; ++k) { // fan triangulation
@@ -131,6 +145,7 @@ ObjMesh loadObj(const std::string &path, const MaterialFactory &materials) {
         }
     }
     if (!anyNormal) out.mesh.normals.clear();
+    if (!anyTexcoord) out.mesh.uvs.clear();
     if (out.mesh.triangles.empty())
         throw InputError(path + ": OBJ has no triangles" + (out.skippedDegenerate ? " (all " + std::to_string(out.skippedDegenerate) + " are degenerate)" : std::string()));
     return out;

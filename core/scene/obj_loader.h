@@ -11,6 +11,7 @@
 namespace trc {
 
 struct MaterialFactory;
+class TextureLibrary;
 
 struct ObjMesh {
     TriangleMesh mesh;                 ///< triangleMaterial indexes mtlMaterials, -1 where a face has none
@@ -21,7 +22,8 @@ struct ObjMesh {
 
 /// Loads `path`; throws InputError "PATH: line N: ..." (or "PATH: ...") on a
 /// missing or unreadable file, a face index out of range, or no triangles.
-ObjMesh loadObj(const std::string &path, const MaterialFactory &materials);
+/// Texture coordinates become TriangleMesh::uvs (v flipped to trc's convention); MTL textures come from `textures`.
+ObjMesh loadObj(const std::string &path, const MaterialFactory &materials, TextureLibrary &textures);
 
 /// Area-weighted smooth vertex normals (replaces mesh.normals).
 void computeSmoothNormals(TriangleMesh &mesh);

@@ -5,6 +5,7 @@
 #include "core/util/json_reader.h"
 #include "core/scene/gltf_loader.h"
 #include "core/scene/material_factory.h"
+#include "core/scene/texture_library.h"
 #include "core/scene/obj_loader.h"
 
 #include <algorithm>
@@ -103,6 +104,7 @@ TriangleMesh quadMesh(const JsonReader &q) {
     if (!(u.cross(v).norm() > 0.0f)) q.fail("quad has zero area (edge_u and edge_v are parallel or zero)");
     TriangleMesh m;
     m.positions = {o, o + u, o + u + v, o + v};
+    m.uvs = {Point2f(0, 0), Point2f(1, 0), Point2f(1, 1), Point2f(0, 1)}; // u along edge_u, v along edge_v
     m.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)}; // counter-clockwise about u x v
     return m;
 }
@@ -127,6 +129,7 @@ struct Context {
     std::string baseDir;
     std::vector<std::string> *warnings;
     const SceneOptions &options;
+    TextureLibrary textures{};
 };
 
 void readMesh(const JsonReader &o, const JsonReader &meshKey, Object &obj, Context &ctx, bool hasMaterial) {
@@ -134,7 +137,7 @@ void readMesh(const JsonReader &o, const JsonReader &meshKey, Object &obj, Conte
     const std::string objPath = !rel.empty() && rel[0] == '/' ? rel : ctx.baseDir + rel; // absolute paths stay as they are
     ObjMesh loaded;
     try {
-        loaded = loadObj(objPath, ctx.materials);
+        loaded = loadObj(objPath, ctx.materials, ctx.textures);
     } catch (const InputError &e) {
         meshKey.fail(e.what());
     }
@@ -273,7 +276,7 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
             const std::string type = m.at("type").string();
             auto reader = materials.readers.find(type);
             if (reader == materials.readers.end()) m.at("type").fail("unknown material type '" + type + "' (known: " + materials.knownTypes() + ")");
-            Material mat = reader->second(m);
+            Material mat = reader->second(m, ctx.textures);
             mat.name = it.key();
             mat.type = type;
             ctx.materialIndex[mat.name] = int(scene.materials.size());
@@ -296,6 +299,7 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
         if (!r->json().is_object()) r->fail(std::string("expected an object, got ") + r->json().type_name());
         scene.renderDefaults = r->json();
     }
+    scene.contentHash = ctx.textures.foldFilesHash(scene.contentHash);
     return scene;
 }
 

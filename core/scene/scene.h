@@ -4,8 +4,8 @@
 // objects for a given frame.
 #pragma once
 
-#include "core/scene/bsdf.h"
 #include "core/scene/animation.h"
+#include "core/scene/textured_bsdf.h"
 
 #include <nlohmann/json.hpp>
 
@@ -18,7 +18,10 @@ namespace trc {
 struct Material {
     std::string name;
     std::string type;                    ///< "diffuse", "phong", "ggx" or "emitter"
-    std::shared_ptr<const Bsdf> bsdf;    ///< null for emitters (they reflect nothing)
+    /// null for emitters (they reflect nothing). A textured material's planning BSDF: its textures'
+    /// brightest colours with their sharpest lobe (docs/algorithms.md §7.8); shading uses `textured`.
+    std::shared_ptr<const Bsdf> bsdf;
+    std::shared_ptr<const TexturedBsdf> textured; ///< the BSDF at each surface point; null for a uniform material
     Color3f radiance = Color3f::Zero();  ///< emitted radiance, front side only
     bool isEmitter() const { return bsdf == nullptr; }
 };
@@ -27,6 +30,7 @@ struct Material {
 struct TriangleMesh {
     std::vector<Point3f> positions;
     std::vector<Normal3f> normals;            ///< per vertex, or empty for flat shading
+    std::vector<Point2f> uvs;                 ///< texture coordinates per vertex (glTF's convention, v down), or empty
     std::vector<Eigen::Vector3i> triangles;
     std::vector<int> triangleMaterial;        ///< per triangle, index into Scene::materials
     float area(size_t tri) const;

@@ -34,6 +34,7 @@ void writeHit(BinaryWriter &w, const Hit &h) {
     w.putFixed(h.ns);
     w.put(h.object);
     w.put(h.prim);
+    w.putFixed(h.uv);
 }
 
 Hit readHit(BinaryReader &in, size_t objects) {
@@ -44,6 +45,7 @@ Hit readHit(BinaryReader &in, size_t objects) {
     in.getFixed(h.ns);
     in.get(h.object);
     in.get(h.prim);
+    in.getFixed(h.uv);
     if (std::isfinite(h.t) && h.object >= objects) in.fail("a gather hit on object " + std::to_string(h.object) + " of a scene with " + std::to_string(objects));
     return h;
 }

@@ -27,7 +27,7 @@ enum class RecordNeed { None, Irradiance, Radiance };
 RecordNeed recordNeed(const ShadingPlan &plan, const ShadingPoint &sp) {
     if (sp.material->isEmitter()) return RecordNeed::None;
     if (plan.kind[sp.materialIndex] == CacheKind::Radiance) return RecordNeed::Radiance;
-    return (sp.material->bsdf->diffuseReflectance() > 0.0f).any() ? RecordNeed::Irradiance : RecordNeed::None;
+    return (sp.bsdf->diffuseReflectance() > 0.0f).any() ? RecordNeed::Irradiance : RecordNeed::None;
 }
 
 struct Placement {

@@ -16,7 +16,7 @@ enum class SampledPart { Diffuse, Glossy, Full };
 /// A one-sample path-traced estimate of the indirect light reflected by `part` of the BSDF at sp:
 /// the diffuse part by cosine sampling, the others by BSDF sampling (glossy: of the glossy lobe alone).
 Color3f sampledIndirect(const FrameContext &c, const ShadingPoint &sp, SampledPart part, PCG32 &rng, RayCounters &rays) {
-    const Bsdf &bsdf = *sp.material->bsdf;
+    const Bsdf &bsdf = *sp.bsdf;
     const Vector3f &woLocal = sp.woLocal;
     Vector3f wiLocal;
     Color3f weight;
@@ -95,10 +95,10 @@ struct IndirectShader {
         return v;
     }
 
-    /// albedo/pi E from the irradiance records; nullopt where none is usable.
-    std::optional<Color3f> irradianceTerm(const ShadingPoint &sp, const Color3f &albedo, LookupCounters &lookups) const {
+    /// The irradiance E from the irradiance records; nullopt where none is usable.
+    std::optional<Color3f> irradiance(const ShadingPoint &sp, LookupCounters &lookups) const {
         const Interpolation in = timedLookup(lookups.irradiance, [&] { return caches.irradiance.interpolate(sp.hit.p, sp.frame.n); });
-        if (in.weightSum > 0.0f) return Color3f(albedo * kInvPi * in.E);
+        if (in.weightSum > 0.0f) return in.E;
         ++lookups.irradiance.fallbacks;
         return std::nullopt;
     }
@@ -117,12 +117,13 @@ struct IndirectShader {
         return std::nullopt;
     }
 
-    /// The diffuse term from the irradiance records, else a sampled estimate of it.
+    /// The diffuse term albedo/pi E from the irradiance records, else a sampled estimate of it. A pixel's samples share E,
+    /// not the term: each takes the albedo of its own point (a texture's texel; docs/algorithms.md §7.8).
     Color3f diffuseTerm(const ShadingPoint &sp, PCG32 &rng, RayCounters &rays, ShadingTile &tile, uint64_t pixel) const {
-        const Color3f albedo = sp.material->bsdf->diffuseReflectance();
+        const Color3f albedo = sp.bsdf->diffuseReflectance();
         if (!(albedo > 0.0f).any()) return Color3f::Zero();
-        const std::optional<Color3f> v = interpolated(tile, pixel, sp, [&] { return irradianceTerm(sp, albedo, tile.lookups); });
-        return v ? *v : sampledIndirect(c, sp, SampledPart::Diffuse, rng, rays);
+        const std::optional<Color3f> E = interpolated(tile, pixel, sp, [&] { return irradiance(sp, tile.lookups); });
+        return E ? Color3f(albedo * kInvPi * *E) : sampledIndirect(c, sp, SampledPart::Diffuse, rng, rays);
     }
 
     Color3f operator()(const ShadingPoint &sp, PCG32 &rng, RayCounters &rays, ShadingTile &tile, uint64_t pixel) const {

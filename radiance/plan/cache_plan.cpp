@@ -38,8 +38,10 @@ std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &
             mp.order = settings.maxOrder;
             mp.bandLimitError = err.back();
             const bool fixed = settings.policy == ShOrderPolicy::Fixed;
-            if (fixed) mp.kind = CacheKind::Radiance;
-            for (int n = 1; n <= settings.maxOrder && !fixed; ++n)
+            // A textured glossy material's lobe changes over its surface, and one BRDF table holds one lobe: its glossy
+            // term is sampled (docs/algorithms.md §7.8), its diffuse term cached with the albedo of each texel.
+            if (fixed && !mat.textured) mp.kind = CacheKind::Radiance;
+            for (int n = 1; n <= settings.maxOrder && !fixed && !mat.textured; ++n)
                 if (err[size_t(n - 1)] <= settings.tolerance) { // the lowest order that is good enough
                     mp.kind = CacheKind::Radiance;
                     mp.order = n;

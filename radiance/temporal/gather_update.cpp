@@ -64,7 +64,7 @@ StratumFields fieldsOf(const GatherTrace &g, size_t i) {
 }
 
 bool sameHit(const Hit &a, const Hit &b) {
-    return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim;
+    return a.t == b.t && a.p == b.p && a.ng == b.ng && a.ns == b.ns && a.object == b.object && a.prim == b.prim && a.uv == b.uv;
 }
 
 /// The TraceField bits of stratum b against what it was, a (0: the same).

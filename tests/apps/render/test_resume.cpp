@@ -177,7 +177,7 @@ TEST_CASE("resume: a checkpoint of another job, scene or format is refused, nami
         const test::Run r = runTrc(dir, "render " + base + " --mode diffuse --resume");
         CHECK(r.status == 2);
         CHECK(test::lines(r.err) == 1);
-        CHECK(r.err.find("checkpoint.trc: checkpoint format 1, this trc reads format 5; render without --resume to start again") != std::string::npos);
+        CHECK(r.err.find("checkpoint.trc: checkpoint format 1, this trc reads format 6; render without --resume to start again") != std::string::npos);
         CHECK(!std::filesystem::exists(frameExr(out, 1))); // nothing rendered
     }
     SECTION("not a checkpoint") {
@@ -209,7 +209,7 @@ TEST_CASE("resume: a records journal of another format is refused", "[resume]") 
     bytes[8] = '\x01'; // the format, uint32 little-endian after the magic: 1
     test::writeFile(path, bytes);
     CHECK_THROWS_WITH(RecordsJournal::entries(path, 7, 20),
-                      Catch::Contains("checkpoint-records.trc: records journal format 1, this trc reads format 5; render without --resume to start again"));
+                      Catch::Contains("checkpoint-records.trc: records journal format 1, this trc reads format 6; render without --resume to start again"));
 }
 
 TEST_CASE("binary reader: a truncated buffer or an overlong length is one InputError naming the file and byte", "[resume]") {

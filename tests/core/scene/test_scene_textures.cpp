@@ -1,0 +1,177 @@
+// Textures in scenes (docs/algorithms.md §7.8, docs/scene-format.md "Textures"): a JSON material's texture entries,
+// an OBJ's texture coordinates and map_Kd, and a glTF material's base colour and metallic-roughness textures baked
+// into trc's diffuse, specular and alpha; bad texture input is one line naming the file and the key.
+#include "brdf/ggx.h"
+#include "brdf/material_table.h"
+#include "core/render/accel.h"
+#include "core/render/shading.h"
+#include "core/util/error.h"
+#include "tests/support/gltf_builder.h"
+#include "tests/support/png_util.h"
+#include "tests/support/test_util.h"
+
+#include <catch2/catch.hpp>
+
+using namespace trc;
+
+namespace {
+
+/// A 2 x 1 RGB PNG: a red-ish texel on the left, a blue-ish one on the right.
+std::string twoTexelPng() { return test::pngBytes(2, 1, 3, {200, 40, 10, 20, 60, 180}); }
+
+/// The camera looks down -z at a unit quad in z = 0 lit by a point light; `material` is its JSON entry.
+std::string quadScene(const nlohmann::json &material) {
+    nlohmann::json j = {{"camera", {{"resolution", {16, 16}}, {"fov", 40}, {"keys", {{{"frame", 0}, {"eye", {0.5, 0.5, 2}}, {"target", {0.5, 0.5, 0}}, {"up", {0, 1, 0}}}}}}},
+                        {"materials", {{"m", material}}},
+                        {"objects", {{{"name", "quad"}, {"material", "m"}, {"quad", {{"origin", {0, 0, 0}}, {"edge_u", {1, 0, 0}}, {"edge_v", {0, 1, 0}}}}}}},
+                        {"lights", {{{"type", "point"}, {"position", {0.5, 0.5, 1}}, {"intensity", {1, 1, 1}}}}}};
+    return j.dump();
+}
+
+/// The BSDF of the scene's first object at texture coordinates uv, seen from above.
+const Bsdf *bsdfAt(const Scene &s, const Point2f &uv, PointBsdf &holder) {
+    const Material &m = s.materials[size_t(s.objects[0].materialOf(0))];
+    holder.bind(m.bsdf.get(), m.textured.get(), uv);
+    return holder.get();
+}
+
+std::string errorOf(const std::function<void()> &f) {
+    try {
+        f();
+    } catch (const InputError &e) {
+        return e.what();
+    }
+    return "";
+}
+
+Color3f srgb(int r, int g, int b) { return Color3f(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f)); }
+
+} // namespace
+
+TEST_CASE("a JSON material's texture entry: the texel's sRGB-decoded value times the scale, per point", "[texture][scene]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("albedo.png"), twoTexelPng());
+    const std::string path = test::writeFile(dir.file("s.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "albedo.png"}, {"scale", {0.5, 1, 1}}, {"filter", "nearest"}}}}));
+    const Scene s = loadScene(path);
+    const Material &m = s.materials[0];
+    REQUIRE(m.textured);
+    PointBsdf h;
+    CHECK(bsdfAt(s, Point2f(0.25f, 0.5f), h)->diffuseReflectance().isApprox(srgb(200, 40, 10) * Color3f(0.5f, 1, 1)));
+    CHECK(bsdfAt(s, Point2f(0.75f, 0.5f), h)->diffuseReflectance().isApprox(srgb(20, 60, 180) * Color3f(0.5f, 1, 1)));
+    // The planning BSDF holds the brightest texel per channel.
+    CHECK(m.bsdf->diffuseReflectance().isApprox(Color3f(srgb(200, 60, 180) * Color3f(0.5f, 1, 1))));
+
+    // "encoding": "linear" reads the bytes as they are.
+    const Scene lin = loadScene(test::writeFile(dir.file("l.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "albedo.png"}, {"encoding", "linear"}, {"filter", "nearest"}}}})));
+    CHECK(bsdfAt(lin, Point2f(0.25f, 0.5f), h)->diffuseReflectance().isApprox(Color3f(200, 40, 10) / 255.0f));
+
+    // The quad's texture coordinates run along its edges: a hit at x = 0.8 reads the right texel.
+    const Accel accel(s);
+    Hit hit;
+    REQUIRE(accel.intersect(Ray(Point3f(0.8f, 0.3f, 1), Vector3f(0, 0, -1)), hit));
+    CHECK(hit.uv.x() == Approx(0.8f));
+    CHECK(hit.uv.y() == Approx(0.3f));
+    const ShadingPoint sp = makeShadingPoint(s, hit, Vector3f(0, 0, 1));
+    CHECK(sp.bsdf->diffuseReflectance().isApprox(srgb(20, 60, 180) * Color3f(0.5f, 1, 1)));
+}
+
+TEST_CASE("a scene's content hash covers its texture files", "[texture][scene]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("albedo.png"), twoTexelPng());
+    const std::string path = test::writeFile(dir.file("s.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "albedo.png"}}}}));
+    const uint64_t before = loadScene(path).contentHash;
+    test::writeFile(dir.file("albedo.png"), test::pngBytes(2, 1, 3, {201, 40, 10, 20, 60, 180}));
+    CHECK(loadScene(path).contentHash != before);
+}
+
+TEST_CASE("texture bad input: a missing file, an unknown wrap mode, a texture that is not an image", "[texture][scene][bad-input]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("junk.png"), "not a png");
+    const std::string missing = test::writeFile(dir.file("a.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "nope.png"}}}}));
+    std::string e = errorOf([&] { loadScene(missing); });
+    INFO(e);
+    CHECK(e.rfind(missing + ": materials.m.albedo.texture: ", 0) == 0);
+    CHECK(e.find("nope.png") != std::string::npos);
+    CHECK(e.find('\n') == std::string::npos);
+
+    const std::string wrap = test::writeFile(dir.file("b.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "junk.png"}, {"wrap", "spiral"}}}}));
+    e = errorOf([&] { loadScene(wrap); });
+    CHECK(e.rfind(wrap + ": materials.m.albedo.wrap: unknown texture wrap mode 'spiral'", 0) == 0);
+
+    const std::string junk = test::writeFile(dir.file("c.json"), quadScene({{"type", "ggx"}, {"alpha", {{"texture", "junk.png"}}}}));
+    e = errorOf([&] { loadScene(junk); });
+    CHECK(e.rfind(junk + ": materials.m.alpha.texture: ", 0) == 0);
+    CHECK(e.find('\n') == std::string::npos);
+}
+
+TEST_CASE("OBJ: texture coordinates with v flipped to trc's convention, and map_Kd scaling Kd", "[texture][obj]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("albedo.png"), twoTexelPng());
+    test::writeFile(dir.file("m.mtl"), "newmtl tex\nKd 0.5 0.5 0.5\nmap_Kd albedo.png\n");
+    const std::string obj = test::writeFile(dir.file("q.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl tex\nf 1/1 2/2 3/3\n");
+    const ObjMesh mesh = loadObj(obj);
+    REQUIRE(mesh.mesh.uvs.size() == 3);
+    CHECK(mesh.mesh.uvs[0].isApprox(Point2f(0, 1))); // OBJ's (0, 0) is the image's bottom-left corner
+    CHECK(mesh.mesh.uvs[2].isApprox(Point2f(1, 0)));
+    REQUIRE(mesh.mtlMaterials.size() == 1);
+    const Material &m = mesh.mtlMaterials[0];
+    REQUIRE(m.textured);
+    BsdfStorage st;
+    const Bsdf *b = m.textured->at(Point2f(0.75f, 0.5f), st); // the right texel's centre
+    CHECK(b->diffuseReflectance().isApprox(srgb(20, 60, 180) * 0.5f, 1e-3f));
+    b->~Bsdf();
+
+    test::writeFile(dir.file("bad.mtl"), "newmtl tex\nKd 1 1 1\nmap_Kd missing.png\n");
+    const std::string bad = test::writeFile(dir.file("b.obj"), "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl tex\nf 1 2 3\n");
+    const std::string e = errorOf([&] { loadObj(bad); });
+    CHECK(e.rfind(bad + ": ", 0) == 0);
+    CHECK(e.find("missing.png") != std::string::npos);
+}
+
+TEST_CASE("glTF: base colour and metallic-roughness textures bake into diffuse, specular and alpha per texel (§7.6)", "[texture][gltf]") {
+    test::TempDir dir;
+    test::GltfBuilder g;
+    const int pos = g.vec3(test::unitQuad());
+    const int uv = g.accessor(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, test::kFloat, "VEC2", 4);
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    g.j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}}}}});
+    g.node({{"name", "quad"}, {"mesh", 0}});
+    g.camera();
+    g.j["extensionsUsed"] = {"KHR_lights_punctual"};
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1.0}}};
+    g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0, 0, 2}}});
+    test::writeFile(dir.file("base.png"), twoTexelPng());
+    // Metallic-roughness: G = roughness, B = metallic. Left: rough 0.8 dielectric; right: smooth-ish metal.
+    test::writeFile(dir.file("mr.png"), test::pngBytes(2, 1, 3, {0, 204, 0, 0, 102, 255}));
+    g.j["images"] = {{{"uri", "base.png"}}, {{"uri", "mr.png"}}};
+    g.j["samplers"] = {{{"magFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};
+    g.j["textures"] = {{{"source", 0}, {"sampler", 0}}, {{"source", 1}, {"sampler", 0}}};
+    g.j["materials"] = {{{"pbrMetallicRoughness",
+                          {{"baseColorFactor", {1, 0.5, 1, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 1}, {"baseColorTexture", {{"index", 0}}},
+                           {"metallicRoughnessTexture", {{"index", 1}}}}}}};
+    const Scene s = loadScene(test::writeFile(dir.file("t.gltf"), g.text()));
+    const Material &m = s.materials[size_t(s.objects[0].materialOf(0))];
+    REQUIRE(m.textured);
+    struct Texel {
+        float u;
+        Color3f base;
+        float metallic, roughness;
+    };
+    const Texel texels[] = {{0.25f, srgb(200, 40, 10) * Color3f(1, 0.5f, 1), 0.0f, 0.8f}, {0.75f, srgb(20, 60, 180) * Color3f(1, 0.5f, 1), 1.0f, 0.4f}};
+    for (const Texel &t : texels) {
+        PointBsdf h;
+        h.bind(m.bsdf.get(), m.textured.get(), Point2f(t.u, 0.5f));
+        const auto *ggx = dynamic_cast<const GGX *>(h.get());
+        REQUIRE(ggx);
+        // diffuse = base (1 - metallic), specular = 0.04 (1 - metallic) + base metallic, alpha = roughness^2.
+        CHECK(ggx->diffuseReflectance().isApprox(t.base * (1 - t.metallic), 1e-3f));
+        CHECK(ggx->specularReflectance().isApprox(Color3f::Constant(0.04f * (1 - t.metallic)) + t.base * t.metallic, 1e-3f));
+        CHECK(ggx->alpha() == Approx(t.roughness * t.roughness).epsilon(1e-2));
+    }
+
+    g.j["images"][1]["uri"] = "gone.png";
+    const std::string bad = test::writeFile(dir.file("bad.gltf"), g.text());
+    const std::string e = errorOf([&] { loadScene(bad); });
+    INFO(e);
+    CHECK(e.rfind(bad + ": /images/1/uri: cannot open", 0) == 0);
+}

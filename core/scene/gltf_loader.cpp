@@ -1071,7 +1071,8 @@ struct Loader {
         if (cam >= 0) readCamera(cam);
         else if (!options.camera.empty()) fail("/cameras", "no camera or camera node named '" + options.camera + "' in the scene");
         else if (requireCamera) fail("/cameras", "the scene has no perspective camera (trc needs one to render a glTF file)");
-        if (out.lights.empty() && std::none_of(out.materials.begin(), out.materials.end(), [](const Material &x) { return x.isEmitter(); }))
+        // Only a file that is the whole scene can be unlit: as an object of a JSON scene the scene's lights light it.
+        if (requireCamera && out.lights.empty() && std::none_of(out.materials.begin(), out.materials.end(), [](const Material &x) { return x.isEmitter(); }))
             out.warnings.push_back(fail.file + ": the scene has no point light and no emissive material: it renders black");
         if (out.skippedDegenerateTriangles > 0)
             out.warnings.push_back(fail.file + ": skipped " + std::to_string(out.skippedDegenerateTriangles) + " degenerate triangles");

@@ -31,8 +31,8 @@ struct GltfContent {
     uint64_t contentHash = 0;  ///< of the file and its buffers
 };
 
-/// Reads the glTF file at `path` (binary when it ends in .glb). With requireCamera, a file without a
-/// perspective camera is an error. Throws InputError naming `path` and the JSON path at fault.
+/// Reads the glTF file at `path` (binary when it ends in .glb). With requireCamera (the file is the whole scene), a
+/// file without a perspective camera is an error and one without lights or emitters gets a warning. Throws InputError naming `path` and the JSON path at fault.
 GltfContent loadGltf(const std::string &path, const MaterialFactory &materials, const SceneOptions &options, bool requireCamera);
 
 /// Same, from the file's bytes; `path` names it in messages and anchors relative buffer URIs.

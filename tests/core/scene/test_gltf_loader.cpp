@@ -430,6 +430,25 @@ TEST_CASE("glTF in a JSON scene: its meshes, materials and lights join the scene
                       Catch::Contains("bad.json: objects[0].gltf: ") && Catch::Contains("broken.gltf"));
 }
 
+TEST_CASE("glTF: an unlit file warns that it renders black as a scene, not as an object of a lit JSON scene", "[gltf]") {
+    test::TempDir dir;
+    GltfBuilder g; // quadFile() without its light
+    const int pos = g.vec3(test::unitQuad());
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    g.node({{"name", "quad"}, {"mesh", g.mesh(pos, idx)}});
+    g.camera();
+    test::writeFile(dir.file("unlit.gltf"), g.text());
+    const Scene alone = loadScene(dir.file("unlit.gltf"));
+    REQUIRE(alone.warnings.size() == 1);
+    CHECK_THAT(alone.warnings[0], Catch::Contains("unlit.gltf") && Catch::Contains("renders black"));
+    const std::string json = R"({"camera": {"keys": [{"eye": [0, 0, 3], "target": [0, 0, 0]}]},
+        "materials": {"lamp": {"type": "emitter", "radiance": [1, 1, 1]}},
+        "objects": [{"name": "g", "gltf": "unlit.gltf"},
+                    {"name": "lamp", "sphere": {"center": [0, 0, 2], "radius": 0.1}, "material": "lamp"}]})";
+    const Scene lit = loadScene(test::writeFile(dir.file("s.json"), json));
+    CHECK(lit.warnings.empty());
+}
+
 TEST_CASE("glTF: the shipped scene loads with a camera, an emitter, a light and motion", "[gltf]") {
     const Scene s = loadScene(test::sourcePath("scenes/gltf/glossy-slide.gltf"));
     CHECK(s.warnings.empty());

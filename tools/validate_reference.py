@@ -7,8 +7,8 @@
 
 Every (scene, frame) is rendered by trc (`trc render --mode pt`) and by Mitsuba 3
 (tools/mitsuba_scene.py) at the same resolution, spp and bounces. Mitsuba 3 reads no glTF and
-tools/mitsuba_scene.py reads trc JSON scenes only: for a glTF scene (.gltf, .glb), or any scene
-with --export, `trc export SCENE --frame F` writes the frame as a static trc JSON scene
+tools/mitsuba_scene.py reads trc JSON scenes only: for a glTF scene (.gltf, .glb), a JSON scene
+with a glTF object ({"gltf": FILE}), or any scene with --export, `trc export SCENE --frame F` writes the frame as a static trc JSON scene
 (OUT/export/NAME_fNNNN/scene.json) and Mitsuba renders that, while trc renders the original. Each renderer
 renders two independent halves of spp/2 samples (seeds S and S+1); their mean is
 the compared image and their difference measures the noise.
@@ -32,7 +32,8 @@ Options and defaults:
   --table FILE      the table as markdown (default: DIR/table.md)
   --trc PATH        trc executable (default: build/release/trc)
   --variant V       Mitsuba variant (default: llvm_ad_rgb)
-  --export          hand every scene to Mitsuba through `trc export` (default: glTF scenes only)
+  --export          hand every scene to Mitsuba through `trc export` (default: glTF scenes and
+                    JSON scenes with glTF objects only)
 
 Measures, per compared frame (luminance Y = 0.212671 R + 0.715160 G + 0.072169 B):
   blocks     share of 8x8 pixel blocks whose mean Y agrees, |Yt - Ym| <= tol_b * Ym
@@ -167,6 +168,16 @@ def is_gltf(scene):
     return scene.lower().endswith(GLTF_SUFFIXES)
 
 
+def has_gltf_objects(scene):
+    """A JSON scene with an object {"gltf": FILE}: the converter cannot read it, trc export can."""
+    return any("gltf" in obj for obj in scene.get("objects", []) if isinstance(obj, dict))
+
+
+def needs_export(path):
+    """Whether Mitsuba gets the scene through `trc export` whatever --export says."""
+    return is_gltf(path) or has_gltf_objects(ms.load_scene(path))
+
+
 def run_trc_tool(trc, args):
     """stdout of `trc ARGS`; RuntimeError naming the command on failure."""
     cmd = [trc] + args
@@ -209,7 +220,7 @@ def run_frame(args, scene, frame):
     trc_imgs, mi_imgs, t_trc, t_mi = [], [], 0.0, 0.0
     # Mitsuba's half: the scene itself, or its frame exported as a static trc JSON scene (frame 0 of it).
     mi_scene, mi_frame = scene, frame
-    if args.export or is_gltf(scene):
+    if args.export or needs_export(scene):
         mi_scene, mi_frame = export_frame(args.trc, scene, frame, args.out), 0
         try:
             ms.check_supported(ms.load_scene(mi_scene), mi_scene)
@@ -335,7 +346,8 @@ def check_args(args):
             count = trc_frame_count(args.trc, s)
         else:
             scene = ms.load_scene(s)
-            ms.check_supported(scene, s)
+            if not has_gltf_objects(scene):  # with them, each frame's export is checked (run_frame)
+                ms.check_supported(scene, s)
             count = int(scene.get("frames", 1))
         plan += [(s, f) for f in scene_frames(s, args.frames, args.quick, count)]
     return plan

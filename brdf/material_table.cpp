@@ -10,17 +10,6 @@ namespace trc {
 
 namespace {
 
-std::string directoryOf(const std::string &file) {
-    const size_t slash = file.find_last_of('/');
-    return slash == std::string::npos ? std::string() : file.substr(0, slash + 1);
-}
-
-/// The enumerated setting `key` of a texture entry, `def` when absent.
-template <class E> E readSetting(const JsonReader &t, const char *key, const EnumNames<E> &names, E def) {
-    auto v = t.find(key);
-    return v ? names.parse(v->string(), v->file() + ": " + v->path()) : def;
-}
-
 /// A colour (or, with !colour, a scalar > 0) parameter: a number or [r, g, b], or a texture entry
 /// {"texture": file or key, "scale", "encoding", "wrap", "filter"} (docs/scene-format.md, "Textures").
 SurfaceParameter readParameter(const JsonReader &m, const char *key, const Color3f &def, bool colour, TextureLibrary &textures) {
@@ -33,25 +22,10 @@ SurfaceParameter readParameter(const JsonReader &m, const char *key, const Color
         return p;
     }
     v->expectObject({"texture", "scale", "encoding", "wrap", "filter"});
-    p.factor = Color3f::Ones();
-    if (auto scale = v->find("scale")) p.factor = colour && scale->json().is_array() ? scale->color() : Color3f::Constant(scale->positive());
-    const TextureEncoding encoding = readSetting(*v, "encoding", textureEncodingNames(), colour ? TextureEncoding::Srgb : TextureEncoding::Linear);
-    if (auto wrap = v->find("wrap"); wrap && wrap->json().is_array()) { // [s, t]
-        wrap->expectArray(2);
-        if (wrap->size() != 2) wrap->fail("expected one wrap mode or two, [s, t]");
-        p.sampler.wrapS = textureWrapNames().parse((*wrap)[0].string(), wrap->file() + ": " + wrap->path());
-        p.sampler.wrapT = textureWrapNames().parse((*wrap)[1].string(), wrap->file() + ": " + wrap->path());
-    } else {
-        p.sampler.wrapS = p.sampler.wrapT = readSetting(*v, "wrap", textureWrapNames(), TextureWrap::Repeat);
-    }
-    p.sampler.filter = readSetting(*v, "filter", textureFilterNames(), TextureFilter::Bilinear);
-    const JsonReader name = v->at("texture");
-    const std::string n = name.string();
-    try {
-        p.texture = textures.get(n.empty() || n[0] == '/' || n[0] == '#' ? n : directoryOf(name.file()) + n, encoding);
-    } catch (const InputError &e) {
-        name.fail(e.what());
-    }
+    const TextureEntry t = readTextureEntry(*v, colour, textures);
+    p.factor = t.scale;
+    p.texture = t.texture;
+    p.sampler = t.sampler;
     return p;
 }
 
@@ -70,7 +44,7 @@ Material makeMaterial(const TexturedLobes &lobes) {
 }
 
 Material readDiffuse(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "albedo"});
+    m.expectObject({"type", "albedo", "cutout"}); // the cut-out is read by the scene loader
     TexturedLobes lobes;
     lobes.model = LobeModel::Diffuse;
     lobes.diffuse = readParameter(m, "albedo", Color3f::Constant(0.5f), true, textures);
@@ -78,7 +52,7 @@ Material readDiffuse(const JsonReader &m, TextureLibrary &textures) {
 }
 
 Material readPhong(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "diffuse", "specular", "exponent"});
+    m.expectObject({"type", "diffuse", "specular", "exponent", "cutout"}); // the cut-out is read by the scene loader
     TexturedLobes lobes;
     lobes.model = LobeModel::Phong;
     lobes.diffuse = readParameter(m, "diffuse", Color3f::Constant(0.5f), true, textures);
@@ -88,7 +62,7 @@ Material readPhong(const JsonReader &m, TextureLibrary &textures) {
 }
 
 Material readGGX(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "diffuse", "specular", "alpha"});
+    m.expectObject({"type", "diffuse", "specular", "alpha", "cutout"}); // the cut-out is read by the scene loader
     TexturedLobes lobes;
     lobes.model = LobeModel::GGX;
     lobes.diffuse = readParameter(m, "diffuse", Color3f::Zero(), true, textures);
@@ -97,10 +71,14 @@ Material readGGX(const JsonReader &m, TextureLibrary &textures) {
     return makeMaterial(lobes);
 }
 
-Material readEmitter(const JsonReader &m, TextureLibrary &) {
-    m.expectObject({"type", "radiance"});
+Material readEmitter(const JsonReader &m, TextureLibrary &textures) {
+    m.expectObject({"type", "radiance", "cutout"}); // the cut-out is read by the scene loader
+    m.at("radiance"); // required
+    const SurfaceParameter p = readParameter(m, "radiance", Color3f::Zero(), true, textures);
     Material out;
-    out.radiance = m.at("radiance").color();
+    out.radiance = p.factor;
+    out.emission = p.texture;
+    out.emissionSampler = p.sampler;
     return out;
 }
 

@@ -20,8 +20,34 @@ static void embreeError(void *, RTCError code, const char *message) {
     std::_Exit(1);
 }
 
-/// The Embree geometry of an object, in model space, or placed by `world` (static objects).
-static RTCGeometry buildGeometry(RTCDevice device, const Object &obj, const Similarity &world) {
+/// True when some triangle of `obj` has a cut-out material.
+static bool hasCutout(const Scene &scene, const Object &obj) {
+    if (obj.isSphere) return false;
+    for (int m : obj.mesh.triangleMaterial)
+        if (scene.materials[size_t(m)].cutout) return true;
+    return false;
+}
+
+/// Embree's intersection and occlusion filter for cut-out triangles: a candidate hit where the material's
+/// coverage at the hit's texture coordinates is below its cutoff is no hit (docs/algorithms.md §7.8).
+static void cutoutFilter(const RTCFilterFunctionNArguments *args) {
+    const auto *c = static_cast<const Accel::CutoutGeometry *>(args->geometryUserPtr);
+    const TriangleMesh &m = c->object->mesh;
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+        const Material &mat = c->scene->materials[size_t(m.triangleMaterial[prim])];
+        if (!mat.cutout) continue;
+        const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+        const Eigen::Vector3i &t = m.triangles[prim];
+        const Point2f uv = m.uvs.empty() ? Point2f(Point2f::Zero()) : Point2f((1.0f - u - v) * m.uvs[size_t(t[0])] + u * m.uvs[size_t(t[1])] + v * m.uvs[size_t(t[2])]);
+        if (mat.cutout->removes(uv)) args->valid[i] = 0;
+    }
+}
+
+/// The Embree geometry of an object, in model space, or placed by `world` (static objects); `cutout`, when not null,
+/// is the user data of its cut-out filter.
+static RTCGeometry buildGeometry(RTCDevice device, const Object &obj, const Similarity &world, const Accel::CutoutGeometry *cutout) {
     RTCGeometry geom;
     if (obj.isSphere) {
         geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
@@ -40,6 +66,11 @@ static RTCGeometry buildGeometry(RTCDevice device, const Object &obj, const Simi
         unsigned *idx = static_cast<unsigned *>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
         for (size_t i = 0; i < m.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) idx[3 * i + size_t(k)] = unsigned(m.triangles[i][k]);
+        if (cutout) {
+            rtcSetGeometryUserData(geom, const_cast<Accel::CutoutGeometry *>(cutout));
+            rtcSetGeometryIntersectFilterFunction(geom, cutoutFilter);
+            rtcSetGeometryOccludedFilterFunction(geom, cutoutFilter);
+        }
     }
     rtcCommitGeometry(geom);
     return geom;
@@ -68,16 +99,22 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
     // scene) or only instances (default flags: robust mode slows instance traversal).
     top_ = anyAnimated ? rtcNewScene(device_) : newScene(device_);
     instances_.assign(scene.objects.size(), nullptr);
+    cutouts_.reserve(scene.objects.size());
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const Object &obj = scene.objects[i];
+        const CutoutGeometry *cutout = nullptr;
+        if (hasCutout(scene, obj)) {
+            cutouts_.push_back({&obj, &scene});
+            cutout = &cutouts_.back();
+        }
         if (!anyAnimated) {
-            RTCGeometry geom = buildGeometry(device_, obj, obj.track.eval(0.0f));
+            RTCGeometry geom = buildGeometry(device_, obj, obj.track.eval(0.0f), cutout);
             rtcAttachGeometryByID(top_, geom, unsigned(i));
             rtcReleaseGeometry(geom);
             continue;
         }
         RTCScene proto = newScene(device_);
-        RTCGeometry geom = buildGeometry(device_, obj, Similarity());
+        RTCGeometry geom = buildGeometry(device_, obj, Similarity(), cutout);
         rtcAttachGeometryByID(proto, geom, 0);
         rtcReleaseGeometry(geom);
         rtcCommitScene(proto);
@@ -178,6 +215,12 @@ bool Accel::occluded(const Ray &ray) const {
     return r.tfar < 0.0f; // Embree sets tfar to -inf on a hit
 }
 
+Point2f sphereUv(const Vector3f &n) {
+    // (phi / 2 pi, theta / pi) of the model-space normal, as Mitsuba 3's sphere (docs/algorithms.md §7.8).
+    const float phi = std::atan2(n.y(), n.x());
+    return Point2f((phi < 0.0f ? phi + 2.0f * kPi : phi) * (0.5f * kInvPi), std::acos(std::clamp(n.z(), -1.0f, 1.0f)) * kInvPi);
+}
+
 void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     // Geometry in the top level (a static scene) carries the object index as its geomID.
     const uint32_t oi = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
@@ -194,9 +237,7 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
         n = len > 0.0f ? Vector3f(n / len) : Vector3f::UnitZ();
         hit.p = pl.point(obj.sphere.center + obj.sphere.radius * n);
         hit.ng = hit.ns = pl.rotation * n;
-        // (phi / 2 pi, theta / pi) of the model-space normal, as Mitsuba 3's sphere (docs/algorithms.md §7.8).
-        const float phi = std::atan2(n.y(), n.x());
-        hit.uv = Point2f((phi < 0.0f ? phi + 2.0f * kPi : phi) * (0.5f * kInvPi), std::acos(std::clamp(n.z(), -1.0f, 1.0f)) * kInvPi);
+        hit.uv = sphereUv(n);
         return;
     }
     const TriangleMesh &m = obj.mesh;

@@ -23,6 +23,10 @@ struct Hit {
     Point2f uv = Point2f::Zero();    ///< texture coordinates (interpolated per vertex; a sphere's by its angles; else 0)
 };
 
+/// A sphere's texture coordinates at model-space unit normal n: (phi / 2 pi, theta / pi), as Mitsuba 3's sphere
+/// (docs/algorithms.md §7.8).
+Point2f sphereUv(const Vector3f &n);
+
 class Accel {
 public:
     explicit Accel(const Scene &scene);
@@ -60,6 +64,12 @@ public:
     /// Wall seconds the constructor spent building Embree's BVHs (geometry buffers, every commit, the first top level).
     double buildSeconds() const { return buildSeconds_; }
 
+    /// An object with cut-out triangles and its scene: the user data of its Embree filter functions.
+    struct CutoutGeometry {
+        const Object *object;
+        const Scene *scene;
+    };
+
 private:
     void fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const;
 
@@ -74,6 +84,7 @@ private:
     double buildSeconds_ = 0.0;
     bool committed_ = false; ///< the top level has been built once
     Eigen::AlignedBox3f bounds_;
+    std::vector<CutoutGeometry> cutouts_; ///< reserved once: the filter functions hold pointers into it
 };
 
 } // namespace trc

@@ -18,10 +18,12 @@ Emitters::Emitters(const Accel &accel) {
         const Object &obj = scene.objects[oi];
         for (uint32_t pi = 0; pi < obj.primitiveCount(); ++pi) {
             const Material &mat = scene.materials[size_t(obj.materialOf(pi))];
-            if (!mat.isEmitter() || !(luminance(mat.radiance) > 0.0f)) continue;
+            // A textured emitter is chosen by its texture's mean: any positive choice density keeps NEE unbiased.
+            const float power = luminance(mat.emission ? Color3f(mat.radiance * mat.emission->average().head<3>()) : mat.radiance);
+            if (!mat.isEmitter() || !(power > 0.0f)) continue;
             const Accel::Placement &pl = accel.placement(oi);
             Prim pr{oi, pi, obj.isSphere, Point3f::Zero(), Vector3f::Zero(), Vector3f::Zero(), Normal3f::UnitZ(), 0.0f,
-                    worldArea(obj, pi, accel.transform(oi).scale), mat.radiance};
+                    worldArea(obj, pi, accel.transform(oi).scale), &mat, Point2f::Zero(), Point2f::Zero(), Point2f::Zero(), pl.rotation.transpose()};
             if (obj.isSphere) {
                 pr.p0 = pl.point(obj.sphere.center);
                 pr.radius = obj.sphere.radius * accel.transform(oi).scale;
@@ -31,9 +33,14 @@ Emitters::Emitters(const Accel &accel) {
                 pr.e1 = pl.point(obj.mesh.positions[t[1]]) - pr.p0;
                 pr.e2 = pl.point(obj.mesh.positions[t[2]]) - pr.p0;
                 pr.n = pr.e1.cross(pr.e2).normalized();
+                if (!obj.mesh.uvs.empty()) {
+                    pr.uv0 = obj.mesh.uvs[size_t(t[0])];
+                    pr.uv1 = obj.mesh.uvs[size_t(t[1])];
+                    pr.uv2 = obj.mesh.uvs[size_t(t[2])];
+                }
             }
             prims_.push_back(pr);
-            weights.push_back(pr.area * luminance(mat.radiance));
+            weights.push_back(pr.area * power);
         }
     }
     double total = 0.0;
@@ -55,15 +62,19 @@ EmitterSample Emitters::sampleArea(float u, const Point2f &u2) const {
     const size_t i = std::min(size_t(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()), prims_.size() - 1);
     const Prim &pr = prims_[i];
     const float select = cdf_[i] - (i > 0 ? cdf_[i - 1] : 0.0f);
+    Point2f uv;
     if (pr.sphere) {
         es.n = squareToUniformSphere(u2);
         es.p = pr.p0 + pr.radius * es.n;
+        uv = sphereUv(pr.toModel * es.n);
     } else {
         const Point2f b = squareToUniformTriangle(u2);
         es.p = pr.p0 + b.x() * pr.e1 + b.y() * pr.e2;
         es.n = pr.n;
+        uv = (1.0f - b.x() - b.y()) * pr.uv0 + b.x() * pr.uv1 + b.y() * pr.uv2;
     }
-    es.radiance = pr.radiance;
+    // A cut-away part of an emitter is no surface and emits nothing (docs/algorithms.md §7.8).
+    es.radiance = pr.material->cutout && pr.material->cutout->removes(uv) ? Color3f(Color3f::Zero()) : pr.material->radianceAt(uv);
     es.pdfArea = select / pr.area;
     return es;
 }

@@ -43,7 +43,9 @@ private:
         Vector3f e1, e2;
         Normal3f n; ///< triangle normal
         float radius, area;
-        Color3f radiance;
+        const Material *material;
+        Point2f uv0, uv1, uv2;  ///< a triangle's texture coordinates (zero without any)
+        Matrix3f toModel;       ///< a sphere's world-to-model rotation, for its texture coordinates
     };
     std::vector<Prim> prims_;
     std::vector<float> cdf_; ///< normalized, cdf_.back() == 1

@@ -18,7 +18,7 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f
 
 Color3f emitted(const ShadingPoint &sp) {
     if (!sp.material->isEmitter()) return Color3f::Zero();
-    return sp.hit.ng.dot(sp.wo) > 0.0f ? sp.material->radiance : Color3f::Zero();
+    return sp.hit.ng.dot(sp.wo) > 0.0f ? sp.material->radianceAt(sp.hit.uv) : Color3f::Zero();
 }
 
 Color3f ShadingPoint::bsdfCosPdf(const Vector3f &wi, float &pdf) const {

@@ -718,6 +718,34 @@ struct Loader {
         entry("alpha", alpha);
     }
 
+    /// An emissive texture (sRGB) scaling the emitter's radiance, registered as "#gltf/materials/N/emission" and named in `j`.
+    void emissionTexture(int gi, nlohmann::json &j) {
+        const tinygltf::TextureInfo &info = m.materials[size_t(gi)].emissiveTexture;
+        const std::string at = idx("/materials", size_t(gi)) + "/emissiveTexture";
+        checkTextureInfo(info.texCoord, info.extensions, at);
+        TextureSampler sampler;
+        const std::string key = "#gltf" + idx("/materials", size_t(gi)) + "/emission";
+        textures.add(key, texture(info.index, TextureEncoding::Srgb, at, sampler));
+        j["radiance"] = {{"texture", key}, {"scale", j["radiance"]}, {"wrap", {textureWrapNames().name(sampler.wrapS), textureWrapNames().name(sampler.wrapT)}},
+                         {"filter", textureFilterNames().name(sampler.filter)}};
+    }
+
+    /// glTF's alpha mode as a cut-out: MASK removes the surface where base colour alpha (factor times texture) is
+    /// below alphaCutoff (docs/algorithms.md §7.8); BLEND is rendered opaque, with a warning (trc has no transparency).
+    std::optional<Cutout> cutoutOf(int gi, double alphaFactor) {
+        const tinygltf::Material &g = m.materials[size_t(gi)];
+        const std::string at = idx("/materials", size_t(gi));
+        if (g.alphaMode == "BLEND") out.warnings.push_back(fail.file + ": " + at + "/alphaMode: BLEND rendered opaque (trc has no transparency)");
+        if (g.alphaMode != "MASK") return std::nullopt;
+        if (!(g.alphaCutoff >= 0.0 && g.alphaCutoff <= 1.0)) fail(at + "/alphaCutoff", "expected a number in [0, 1]");
+        Cutout c;
+        c.factor = float(alphaFactor);
+        c.cutoff = float(g.alphaCutoff);
+        const tinygltf::TextureInfo &base = g.pbrMetallicRoughness.baseColorTexture;
+        if (base.index >= 0) c.texture = texture(base.index, TextureEncoding::Srgb, at + "/pbrMetallicRoughness/baseColorTexture", c.sampler);
+        return c;
+    }
+
     Material makeMaterial(int gi) {
         // glTF's default material: base colour 1, metallic 1, roughness 1, no emission.
         std::vector<double> base = {1, 1, 1, 1}, emissive = {0, 0, 0};
@@ -753,7 +781,6 @@ struct Loader {
                 if (texture >= 0) slots += (slots.empty() ? "" : ", ") + std::string(key);
             };
             slot(g.normalTexture.index, "normalTexture");
-            slot(g.emissiveTexture.index, "emissiveTexture");
             if (!slots.empty()) out.warnings.push_back(fail.file + ": " + at + ": textures are not modelled yet; ignored: " + slots);
             // Ambient occlusion is what trc's light transport computes; a baked occlusion map would count it twice.
             if (g.occlusionTexture.index >= 0) out.warnings.push_back(fail.file + ": " + at + "/occlusionTexture: ignored (trc traces occlusion)");
@@ -762,6 +789,7 @@ struct Loader {
         const Color3f radiance = Color3f(float(emissive[0]), float(emissive[1]), float(emissive[2])) * float(strength);
         if ((radiance > 0.0f).any()) {
             j = {{"type", "emitter"}, {"radiance", {radiance[0], radiance[1], radiance[2]}}};
+            if (gi >= 0 && m.materials[size_t(gi)].emissiveTexture.index >= 0) emissionTexture(gi, j);
         } else {
             // docs/algorithms.md §7.6: the metallic-roughness model as trc's ggx.
             const float mt = float(metallic), a = std::max(float(roughness * roughness), kGltfMinAlpha);
@@ -779,6 +807,7 @@ struct Loader {
         auto reader = factory.readers.find(type);
         if (reader == factory.readers.end()) fail(at, "the material table has no '" + type + "' material");
         Material mat = reader->second(JsonReader(j, fail.file, at), textures);
+        if (gi >= 0) mat.cutout = cutoutOf(gi, base[3]);
         mat.name = name;
         mat.type = type;
         return mat;

@@ -95,6 +95,23 @@ void readCamera(const JsonReader &cam, Scene &scene) {
     sortAndCheckKeys(scene.camera.keys, keys);
 }
 
+/// A material's "cutout": a coverage number, or a texture entry (its alpha channel) with "cutoff" (docs/scene-format.md).
+Cutout readCutout(const JsonReader &c, TextureLibrary &textures) {
+    Cutout out;
+    if (!c.json().is_object()) {
+        out.factor = c.number();
+        return out;
+    }
+    c.expectObject({"texture", "scale", "cutoff", "wrap", "filter"});
+    const TextureEntry e = readTextureEntry(c, false, textures);
+    out.texture = e.texture;
+    out.sampler = e.sampler;
+    out.factor = e.scale[0];
+    out.cutoff = c.number("cutoff", 0.5f);
+    if (!(out.cutoff >= 0.0f && out.cutoff <= 1.0f)) c.at("cutoff").fail("must be in [0, 1]");
+    return out;
+}
+
 // ---- Shapes
 
 TriangleMesh quadMesh(const JsonReader &q) {
@@ -277,6 +294,7 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
             auto reader = materials.readers.find(type);
             if (reader == materials.readers.end()) m.at("type").fail("unknown material type '" + type + "' (known: " + materials.knownTypes() + ")");
             Material mat = reader->second(m, ctx.textures);
+            if (auto c = m.find("cutout")) mat.cutout = readCutout(*c, ctx.textures);
             mat.name = it.key();
             mat.type = type;
             ctx.materialIndex[mat.name] = int(scene.materials.size());

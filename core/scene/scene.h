@@ -4,16 +4,27 @@
 // objects for a given frame.
 #pragma once
 
+#include "core/image/texture.h"
 #include "core/scene/animation.h"
 #include "core/scene/textured_bsdf.h"
 
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace trc {
+
+/// A cut-out (glTF's alpha MASK): the surface is absent where its coverage, `factor` times the texture's alpha,
+/// is below `cutoff` (docs/algorithms.md §7.8).
+struct Cutout {
+    std::shared_ptr<const Texture> texture; ///< null: `factor` everywhere
+    TextureSampler sampler;
+    float factor = 1.0f, cutoff = 0.5f;
+    bool removes(const Point2f &uv) const { return factor * (texture ? texture->sample(uv, sampler)[3] : 1.0f) < cutoff; }
+};
 
 struct Material {
     std::string name;
@@ -22,8 +33,15 @@ struct Material {
     /// brightest colours with their sharpest lobe (docs/algorithms.md §7.8); shading uses `textured`.
     std::shared_ptr<const Bsdf> bsdf;
     std::shared_ptr<const TexturedBsdf> textured; ///< the BSDF at each surface point; null for a uniform material
-    Color3f radiance = Color3f::Zero();  ///< emitted radiance, front side only
+    Color3f radiance = Color3f::Zero();  ///< emitted radiance, front side only (times the emission texture's texel)
+    std::shared_ptr<const Texture> emission; ///< an emitter's texture (linear RGB); null: `radiance` everywhere
+    TextureSampler emissionSampler;
+    std::optional<Cutout> cutout;           ///< where the surface is absent; none: it is everywhere
     bool isEmitter() const { return bsdf == nullptr; }
+    /// The radiance emitted at texture coordinates uv: `radiance` times the emission texel (docs/algorithms.md §7.8).
+    Color3f radianceAt(const Point2f &uv) const {
+        return emission ? Color3f(radiance * emission->sample(uv, emissionSampler).head<3>()) : radiance;
+    }
 };
 
 /// An indexed triangle mesh in model space.

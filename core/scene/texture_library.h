@@ -17,6 +17,21 @@ const EnumNames<TextureWrap> &textureWrapNames();
 const EnumNames<TextureFilter> &textureFilterNames();
 const EnumNames<TextureEncoding> &textureEncodingNames();
 
+class JsonReader;
+class TextureLibrary;
+
+/// A texture entry of a scene file (docs/scene-format.md, "Textures").
+struct TextureEntry {
+    std::shared_ptr<const Texture> texture;
+    TextureSampler sampler;
+    Color3f scale = Color3f::Ones();
+};
+
+/// Reads the texture entry `v`: {"texture": file or key, "scale": number (or [r, g, b] when `colour`), "encoding"
+/// (default srgb for a colour, linear else), "wrap": mode or [s, t], "filter"}; the caller checks which keys `v` may
+/// hold. A relative file is read from the folder of v's file. InputError naming the file and the key.
+TextureEntry readTextureEntry(const JsonReader &v, bool colour, TextureLibrary &textures);
+
 /// A material names a texture by a key a loader registered (a glTF image, baked into a material's parameters)
 /// or by an image file's path (PNG, JPEG or OpenEXR; the caller resolves relative paths).
 class TextureLibrary {

@@ -4,8 +4,10 @@
 #include "brdf/ggx.h"
 #include "brdf/material_table.h"
 #include "core/render/accel.h"
+#include "core/render/emitters.h"
 #include "core/render/shading.h"
 #include "core/util/error.h"
+#include "core/util/rng.h"
 #include "tests/support/gltf_builder.h"
 #include "tests/support/png_util.h"
 #include "tests/support/test_util.h"
@@ -174,4 +176,83 @@ TEST_CASE("glTF: base colour and metallic-roughness textures bake into diffuse, 
     const std::string e = errorOf([&] { loadScene(bad); });
     INFO(e);
     CHECK(e.rfind(bad + ": /images/1/uri: cannot open", 0) == 0);
+}
+
+TEST_CASE("a textured emitter emits its texel's radiance, at a hit and at a point light sampling picks", "[texture][emitter]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("lamp.png"), test::pngBytes(2, 1, 3, {255, 255, 255, 0, 0, 0}));
+    nlohmann::json j = nlohmann::json::parse(quadScene({{"type", "emitter"}, {"radiance", {{"texture", "lamp.png"}, {"scale", {4, 2, 1}}, {"filter", "nearest"}, {"wrap", "clamp"}}}}));
+    const Scene s = loadScene(test::writeFile(dir.file("e.json"), j.dump()));
+    const Accel accel(s);
+    Hit hit;
+    // The quad faces +z (edge_u x edge_v); u < 0.5 is the white texel, u > 0.5 the black one.
+    REQUIRE(accel.intersect(Ray(Point3f(0.2f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+    CHECK(emitted(makeShadingPoint(s, hit, Vector3f(0, 0, 1))).isApprox(Color3f(4, 2, 1)));
+    REQUIRE(accel.intersect(Ray(Point3f(0.8f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+    CHECK(emitted(makeShadingPoint(s, hit, Vector3f(0, 0, 1))).isZero());
+
+    const Emitters emitters(accel);
+    PCG32 rng(3, 5);
+    int lit = 0;
+    for (int k = 0; k < 400; ++k) {
+        const EmitterSample es = emitters.sampleArea(rng.nextFloat(), Point2f(rng.nextFloat(), rng.nextFloat()));
+        const bool white = es.p.x() < 0.5f;
+        CHECK(es.radiance.isApprox(white ? Color3f(4, 2, 1) : Color3f(Color3f::Zero())));
+        lit += white;
+    }
+    CHECK(lit > 150);
+    CHECK(lit < 250);
+}
+
+TEST_CASE("glTF alpha MASK cuts the surface out where base colour alpha is below alphaCutoff, for every ray", "[texture][gltf][cutout]") {
+    test::TempDir dir;
+    test::GltfBuilder g;
+    const int pos = g.vec3(test::unitQuad());
+    const int uv = g.accessor(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, test::kFloat, "VEC2", 4);
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    g.j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}}}}});
+    g.node({{"name", "leaf"}, {"mesh", 0}});
+    g.camera();
+    g.j["extensionsUsed"] = {"KHR_lights_punctual"};
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1.0}}};
+    g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0, 0, 2}}});
+    // Alpha 255 on the left texel, 100 on the right: with the factor 0.8, coverage 0.8 and 0.31 against the cutoff 0.4.
+    test::writeFile(dir.file("leaf.png"), test::pngBytes(2, 1, 4, {50, 200, 50, 255, 50, 200, 50, 100}));
+    g.j["images"] = {{{"uri", "leaf.png"}}};
+    g.j["samplers"] = {{{"magFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};
+    g.j["textures"] = {{{"source", 0}, {"sampler", 0}}};
+    g.j["materials"] = {{{"alphaMode", "MASK"}, {"alphaCutoff", 0.4}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 0.8}}, {"baseColorTexture", {{"index", 0}}}}}}};
+    const Scene s = loadScene(test::writeFile(dir.file("m.gltf"), g.text()));
+    const Accel accel(s);
+    Hit hit;
+    const Ray kept(Point3f(0.25f, 0.5f, 1), Vector3f(0, 0, -1)), cut(Point3f(0.75f, 0.5f, 1), Vector3f(0, 0, -1));
+    CHECK(accel.intersect(kept, hit));
+    CHECK(accel.occluded(kept));
+    CHECK_FALSE(accel.intersect(cut, hit));
+    CHECK_FALSE(accel.occluded(cut));
+
+    // OPAQUE (the default) keeps the whole quad.
+    g.j["materials"][0].erase("alphaMode");
+    const Scene opaque = loadScene(test::writeFile(dir.file("o.gltf"), g.text()));
+    CHECK(Accel(opaque).intersect(cut, hit));
+}
+
+TEST_CASE("a JSON cut-out: a coverage below the cutoff removes an emitter, which then lights nothing", "[texture][cutout]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("lamp.png"), test::pngBytes(2, 1, 4, {255, 255, 255, 255, 255, 255, 255, 0}));
+    const Scene s = loadScene(test::writeFile(
+        dir.file("c.json"), quadScene({{"type", "emitter"}, {"radiance", {1, 1, 1}}, {"cutout", {{"texture", "lamp.png"}, {"filter", "nearest"}, {"wrap", "clamp"}}}})));
+    const Accel accel(s);
+    Hit hit;
+    CHECK(accel.intersect(Ray(Point3f(0.25f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+    CHECK_FALSE(accel.intersect(Ray(Point3f(0.75f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+    const Emitters emitters(accel);
+    PCG32 rng(1, 2);
+    for (int k = 0; k < 200; ++k) {
+        const EmitterSample es = emitters.sampleArea(rng.nextFloat(), Point2f(rng.nextFloat(), rng.nextFloat()));
+        CHECK(es.radiance.isApprox(es.p.x() < 0.5f ? Color3f(Color3f::Ones()) : Color3f(Color3f::Zero())));
+    }
+    const std::string bad = test::writeFile(dir.file("b.json"), quadScene({{"type", "diffuse"}, {"cutout", {{"texture", "lamp.png"}, {"cutoff", 2}}}}));
+    const std::string e = errorOf([&] { loadScene(bad); });
+    CHECK(e.rfind(bad + ": materials.m.cutout.cutoff: must be in [0, 1]", 0) == 0);
 }

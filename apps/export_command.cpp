@@ -1,6 +1,6 @@
 // `trc export SCENE --frame F --out DIR`: one frame of a scene (JSON or glTF) as a
 // static trc JSON scene: DIR/scene.json and DIR/meshes/NAME.obj, every object in world
-// space at frame F, the camera and point lights at F, frames 1, the render block.
+// space at frame F, the camera and point and spot lights at F, frames 1, the render block.
 // tools/validate_reference.py hands the result to tools/mitsuba_scene.py, which reads
 // trc JSON scenes only. Materials are written back from their BSDFs' parameters
 // (brdf/: Diffuse::albedo, DiffuseSpecularBsdf's diffuse and specular, GGX::alpha,
@@ -39,7 +39,7 @@ const CommandSpec &exportSpec() {
                       "Writes frame F of a scene (trc JSON or glTF) as a one-frame trc JSON scene:\n"
                       "DIR/scene.json and one OBJ per object and material, DIR/meshes/NAME.obj, in world\n"
                       "space at frame F (spheres stay spheres, with their world centre and radius); the\n"
-                      "materials by their trc parameters, the camera and point lights at F, the render\n"
+                      "materials by their trc parameters, the camera and point and spot lights at F, the render\n"
                       "block. `trc render DIR/scene.json --mode pt` renders the pixels of the scene's\n"
                       "frame F (up to float rounding: the geometry is placed before the BVH is built).",
                       {{"out", "DIR", "", "output directory (required)"}, {"frame", "F", "0", "the frame to export"}},
@@ -168,8 +168,7 @@ int exportCommand(const std::vector<std::string> &argv) {
         }
     }
     nlohmann::json lights = nlohmann::json::array();
-    for (const PointLight &l : scene.lights)
-        lights.push_back({{"type", "point"}, {"position", vec(l.track.eval(t).point(l.position))}, {"intensity", vec(l.intensity)}});
+    for (const PointLight &l : scene.lights) lights.push_back(lightToJson(l, l.track.eval(t)));
     const CameraKey cam = scene.camera.eval(t);
     nlohmann::json render = scene.renderDefaults;
     render.erase("frames"); // the scene has one frame now
@@ -190,7 +189,7 @@ int exportCommand(const std::vector<std::string> &argv) {
     for (const MeshFile &f : meshFiles) writeTextAtomically((dir / f.path).string(), f.text);
     writeTextAtomically((dir / "scene.json").string(), out.dump(2) + "\n"); // last: a scene.json names only written meshes
     std::cout << "trc export: " << scene.path << " frame " << frame << " -> " << (dir / "scene.json").string() << " (" << objects.size() << " objects, "
-              << meshFiles.size() << " OBJ files, " << lights.size() << " point lights)\n";
+              << meshFiles.size() << " OBJ files, " << lights.size() << " point and spot lights)\n";
     return 0;
 }
 

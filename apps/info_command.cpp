@@ -52,11 +52,11 @@ static nlohmann::json describe(const Scene &scene, const std::vector<MaterialPla
     std::map<std::string, std::vector<std::string>> byType;
     for (const Material &m : scene.materials) byType[m.type].push_back(m.name);
     nlohmann::json lights = nlohmann::json::array();
-    for (const PointLight &l : scene.lights)
-        lights.push_back({{"type", "point"},
-                          {"position", {l.position.x(), l.position.y(), l.position.z()}},
-                          {"intensity", {l.intensity.x(), l.intensity.y(), l.intensity.z()}},
-                          {"animated", l.track.animated()}});
+    for (const PointLight &l : scene.lights) {
+        nlohmann::json j = lightToJson(l, Similarity{}); // in model space, as the scene gives it
+        j["animated"] = l.track.animated();
+        lights.push_back(j);
+    }
     return {{"scene", scene.path},
             {"frames", scene.frames},
             {"resolution", {scene.width, scene.height}},
@@ -104,12 +104,13 @@ static void printText(const Scene &scene, const nlohmann::json &d) {
                   << "\n";
     std::cout << "\nmaterials:\n";
     for (const auto &kv : d["materials"].items()) std::cout << "  " << kv.key() << ": " << joined(kv.value().get<std::vector<std::string>>()) << "\n";
-    std::cout << "\nlights: " << scene.lights.size() << " point light(s), " << e.areaEmitters << " area emitter object(s)\n"
+    std::cout << "\nlights: " << scene.lights.size() - size_t(e.spotLights) << " point light(s), " << e.spotLights << " spot light(s), " << e.areaEmitters
+              << " area emitter object(s)\n"
               << "\neffects the scene calls for:\n"
               << "  glossy materials:  " << joined(e.glossyMaterials) << (e.glossy() ? " -> radiance (SH) records" : " -> irradiance records only") << "\n"
               << "  moving objects:    " << joined(e.movingObjects) << "\n"
               << "  moving lights:     " << (e.lightsMove() ? "yes" : "no") << " (" << e.movingEmitters.size() << " emitter object(s), "
-              << e.movingPointLights << " point light(s))\n"
+              << e.movingPointLights << " point or spot light(s))\n"
               << "  moving camera:     " << (e.cameraMoves ? "yes" : "no") << "\n"
               << "  lighting changes:  " << (e.lightingChanges() ? "yes -> temporal record updates" : "no -> records never expire") << "\n"
               << "  temporal (auto):   " << temporalModeNames().name(planTemporal(TemporalMode::Auto, e.lightingChanges(), scene.frames).mode) << " -- "

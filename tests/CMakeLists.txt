@@ -23,6 +23,7 @@ add_executable(trc_tests
   core/render/test_aov.cpp
   core/render/test_path_tracer.cpp
   core/render/test_render.cpp
+  core/render/test_spot_light.cpp
   core/scene/test_animation.cpp
   core/scene/test_camera.cpp
   core/scene/test_gltf_loader.cpp

@@ -34,6 +34,8 @@ The mapping (see tools/README.md):
               world-space triangle meshes (PLY) with trc's fan triangulation, trc's
               zero-area skipping, OBJ normals or trc's area-weighted smooth normals
   point    -> point emitter with the same intensity
+  spot     -> spot emitter with the same intensity, cutoff_angle and beam_width (degrees),
+              to_world = look_at(position, position + direction): the same falloff
   camera   -> perspective, fov_axis x, look_at(eye, target, up); box rfilter,
               float32 RGB hdrfilm; path integrator with max_depth = B + 2
 
@@ -101,7 +103,7 @@ def check_supported(scene, path):
         if obj["material"] not in scene.get("materials", {}):
             raise InputError(f"{path}: objects[{i}].material: undefined material {obj['material']!r}")
     for i, light in enumerate(scene.get("lights", [])):
-        if light.get("type") != "point":
+        if light.get("type") not in ("point", "spot"):
             raise InputError(f"{path}: lights[{i}].type: unknown light type {light.get('type')!r}")
 
 
@@ -389,11 +391,27 @@ def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mes
         out[f"shape_{i:03d}_{_safe(obj['name'])}"] = object_shape(obj, materials[obj["material"]], xf,
                                                                  scene_dir, mesh_dir, i)
     for i, light in enumerate(scene.get("lights", [])):
-        xf = eval_transform(light.get("keys", []), frame)
-        out[f"light_{i:03d}"] = {"type": "point",
-                                 "position": apply_transform(xf, light.get("position", [0, 0, 0])).tolist(),
-                                 "intensity": {"type": "rgb", "value": [float(x) for x in light["intensity"]]}}
+        out[f"light_{i:03d}"] = light_dict(mi, light, frame)
     return out
+
+
+def light_dict(mi, light, frame):
+    """Mitsuba point or spot emitter of a trc light at the frame (a spot: trc's falloff is Mitsuba's, docs/algorithms.md §8.5)."""
+    xf = eval_transform(light.get("keys", []), frame)
+    position = np.asarray(light.get("position", [0, 0, 0]), np.float64)
+    intensity = {"type": "rgb", "value": [float(x) for x in light["intensity"]]}
+    world = apply_transform(xf, position)
+    if light["type"] == "point":
+        return {"type": "point", "position": world.tolist(), "intensity": intensity}
+    axis = np.asarray(light["direction"], np.float64) if "direction" in light else \
+        np.asarray(light["target"], np.float64) - position
+    axis = xf[1] @ axis
+    axis /= np.linalg.norm(axis)
+    up = [0.0, 1.0, 0.0] if abs(axis[1]) < 0.9 else [1.0, 0.0, 0.0]  # any up not along the axis: the cone is round
+    cutoff = float(light.get("cutoff_angle", 20.0))
+    return {"type": "spot", "intensity": intensity, "cutoff_angle": cutoff,
+            "beam_width": float(light.get("beam_width", 0.75 * cutoff)),
+            "to_world": mi.ScalarTransform4f().look_at(origin=world.tolist(), target=(world + axis).tolist(), up=up)}
 
 
 def resolve_settings(scene, scene_path, frame, spp, bounces, resolution):

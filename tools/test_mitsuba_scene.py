@@ -22,6 +22,8 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
                   visible in both; its clockwise twin beside it: black in both.
   keys        eval_transform / eval_camera against hand-computed values (slerp,
               nearest key holds).
+  spot        a keyed spot light's to_world (position and axis, by direction and by
+              target), its angles and trc's defaults; an unknown light type refused.
   errors      unknown material type, a Phong exponent of 0, missing scene and bad option:
               exit status 2, one line, nothing written.
   phong       the converter maps phong to twosided trcphong with trc's defaults (the
@@ -189,6 +191,31 @@ def check_keys():
     check(np.allclose(eye, [1, 0, 1]) and np.allclose(up, [0, 0.75, 0.25]), "keys: camera lerps eye and up")
 
 
+# ---------------------------------------------------------------- spot lights
+
+def check_spot():
+    """The converter's spot: to_world takes the origin to the keyed position and +Z to the keyed axis, target = direction."""
+    mi = ms._mitsuba(ms.DEFAULT_VARIANT)
+    keys = [{"frame": 0}, {"frame": 10, "translate": [1, 0, 0], "rotate": [0, 1, 0, 90]}]
+    by_dir = ms.light_dict(mi, {"type": "spot", "position": [0, 2, 0], "intensity": [1, 2, 3], "direction": [1, -1, 0],
+                                "beam_width": 5, "cutoff_angle": 30, "keys": keys}, 5)
+    by_target = ms.light_dict(mi, {"type": "spot", "position": [0, 2, 0], "intensity": [1, 2, 3], "target": [2, 0, 0],
+                                   "keys": keys}, 5)
+    for name, d in (("direction", by_dir), ("target", by_target)):
+        m = np.array(d["to_world"].matrix)
+        # frame 5: translate (0.5, 0, 0), 45 degrees about y: (0, 2, 0) -> (0.5, 2, 0), (1, -1, 0)/sqrt 2 -> (0.5, -0.707, -0.5)
+        check(d["type"] == "spot" and np.allclose(m[:3, 3], [0.5, 2, 0], atol=1e-6)
+              and np.allclose(m[:3, 2], [0.5, -math.sqrt(0.5), -0.5], atol=1e-6),
+              f"spot by {name}: to_world places the origin and turns +Z onto the keyed axis")
+    check(by_dir["cutoff_angle"] == 30 and by_dir["beam_width"] == 5, "spot: the angles in degrees, as given")
+    check(by_target["cutoff_angle"] == 20 and by_target["beam_width"] == 15, "spot: trc's defaults, Mitsuba's (20, 3/4 of it)")
+    try:
+        ms.check_supported({"lights": [{"type": "area"}]}, "x.json")
+        check(False, "spot: an unknown light type is refused")
+    except ms.InputError as e:
+        check("lights[0].type" in str(e), f"spot: an unknown light type is refused ({e})")
+
+
 # ---------------------------------------------------------------- errors
 
 def run_tool(*args):
@@ -234,6 +261,7 @@ def main():
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     check_keys()
+    check_spot()
     check_errors(args.out)
     check_cornell(args.trc, args.out)
     check_corner(args.trc, args.out)

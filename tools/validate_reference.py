@@ -20,7 +20,7 @@ Options and defaults:
                     the trcphong plugin (tools/mitsuba_phong.py), every scenes/gltf/*.gltf
                     (through trc export), plus tests/scenes/*.json:
                     GGX variants of the glossy scenes that add point lights, moving emitters
-                    and diffuse+GGX blends, and a Phong-only box)
+                    and diffuse+GGX blends, a box lit by spot lights, and a Phong-only box)
   --frames LIST     comma-separated frames for every scene (default: 0 for a static
                     scene; first, middle and last for an animated one; --quick: first
                     and last)

@@ -3,6 +3,7 @@
 #include "core/util/sampling.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace trc {
 
@@ -46,7 +47,28 @@ Emitters::Emitters(const Accel &accel) {
     }
     if (!cdf_.empty()) cdf_.back() = 1.0f;
     std::sort(pdfArea_.begin(), pdfArea_.end());
-    for (const PointLight &l : scene.lights) points_.push_back({l.track.eval(accel.frame()).point(l.position), l.intensity});
+    for (const PointLight &l : scene.lights) {
+        const Similarity at = l.track.eval(accel.frame());
+        PointLightState s;
+        s.position = at.point(l.position);
+        s.intensity = l.intensity;
+        if (l.spot) {
+            s.axis = at.vector(l.spot->direction).normalized();
+            s.falloff = SpotFalloff(l.spot->beamWidth, l.spot->cutoffAngle);
+        }
+        points_.push_back(s);
+    }
+}
+
+SpotFalloff::SpotFalloff(float beamWidth, float cutoffAngle)
+    : beam(beamWidth), cutoff(cutoffAngle), cosBeam(std::cos(beamWidth)), cosCutoff(std::cos(cutoffAngle)) {}
+
+float SpotFalloff::operator()(float cosTheta) const {
+    // Mitsuba 3's spot emitter, src/emitters/spot.cpp falloff_curve (docs/algorithms.md §8.5); in its order of tests, so that
+    // beam == cutoff is a hard edge; clamped at 0 where float rounding would put theta a hair past the cutoff.
+    if (!(cosTheta > cosCutoff)) return 0.0f;
+    if (cosTheta >= cosBeam) return 1.0f;
+    return std::max(0.0f, (cutoff - std::acos(cosTheta)) / (cutoff - beam));
 }
 
 EmitterSample Emitters::sampleArea(float u, const Point2f &u2) const {

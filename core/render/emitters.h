@@ -1,6 +1,6 @@
 // Light sources at one frame: area emitters (triangles and spheres with an
 // emitter material) chosen in proportion to area times luminance, and point
-// lights at their animated positions.
+// and spot lights at their animated positions (and a spot's direction).
 #pragma once
 
 #include "core/render/accel.h"
@@ -16,9 +16,25 @@ struct EmitterSample {
     float pdfArea = 0.0f;            ///< density per unit area, selection included
 };
 
+/// Mitsuba 3's spot falloff (docs/algorithms.md §8.5): 1 within the beam width of the axis, (cutoff - theta) / (cutoff -
+/// beam) from there to the cutoff angle, 0 beyond it.
+struct SpotFalloff {
+    float beam = 0.0f, cutoff = 0.0f;      ///< radians, 0 <= beam <= cutoff <= pi
+    float cosBeam = 1.0f, cosCutoff = 1.0f;
+    SpotFalloff() = default;
+    SpotFalloff(float beamWidth, float cutoffAngle);
+    /// The falloff at angle theta from the axis, given cos theta.
+    float operator()(float cosTheta) const;
+};
+
+/// A point or spot light placed at one frame.
 struct PointLightState {
     Point3f position;
     Color3f intensity;
+    Vector3f axis = Vector3f::Zero(); ///< a spot's direction in world space (unit); zero for a point light
+    SpotFalloff falloff;
+    /// The share of the intensity sent along unit direction w (from the light): 1 for a point light.
+    float toward(const Vector3f &w) const { return axis == Vector3f::Zero() ? 1.0f : falloff(axis.dot(w)); }
 };
 
 class Emitters {

@@ -72,8 +72,12 @@ Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingP
         const Vector3f toLight = pl.position - sp.hit.p;
         const float dist2 = toLight.squaredNorm();
         if (!(dist2 > 0.0f)) continue;
-        const Color3f f = sp.bsdfCos(toLight / std::sqrt(dist2));
-        if ((f > 0.0f).any() && visible(accel, sp, pl.position, rays)) L += f * pl.intensity / dist2;
+        const Vector3f wi = toLight / std::sqrt(dist2);
+        const float falloff = pl.toward(-wi); // a spot's cone (docs/algorithms.md §8.5); 1 for a point light
+        if (!(falloff > 0.0f)) continue;
+        const Color3f f = sp.bsdfCos(wi);
+        // f cos(theta) I falloff / r^2 (docs/algorithms.md §8.2); a falloff of 1 leaves a point light's value bit for bit.
+        if ((f > 0.0f).any() && visible(accel, sp, pl.position, rays)) L += f * pl.intensity * falloff / dist2;
     }
     return L;
 }

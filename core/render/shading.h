@@ -1,5 +1,5 @@
 // A surface point prepared for shading, and next-event estimation of direct
-// light (area emitters and point lights) at it.
+// light (area emitters, point and spot lights) at it.
 #pragma once
 
 #include "core/render/accel.h"
@@ -48,7 +48,8 @@ inline float areaToSolidAngle(float pdfArea, float dist2, float cosLight) { retu
 
 /// Reflected direct light at a non-emitter point: lightSamples samples of the
 /// area emitters (chosen by area x luminance), weighted by the power heuristic
-/// against one BSDF sample when `mis`, plus every point light; a shadow ray each.
+/// against one BSDF sample when `mis`, plus every point and spot light (a spot's
+/// through its falloff, docs/algorithms.md §8.5, none where that is 0); a shadow ray each.
 Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, int lightSamples, PCG32 &rng, RayCounters &rays);
 
 } // namespace trc

@@ -826,13 +826,30 @@ struct Loader {
 
     // ---- Lights
 
+    /// A spot's pose at one frame: its node's world position, and the rotation that takes -Z to the node's -Z axis and
+    /// +Y to its +Y axis made orthogonal to that (the node's rotation where it has no shear or non-uniform scale).
+    bool spotPose(const Matrix4d &W, Similarity &pose) const {
+        const Vector3d z = -(W.topLeftCorner<3, 3>() * Vector3d(0, 0, -1)), y0 = W.topLeftCorner<3, 3>() * Vector3d(0, 1, 0);
+        if (!(z.norm() > 1e-12) || !z.allFinite()) return false;
+        const Vector3d zn = z.normalized();
+        Vector3d y = y0 - y0.dot(zn) * zn;
+        if (!(y.norm() > 1e-9 * y0.norm()) || !y.allFinite()) y = zn.unitOrthogonal();
+        Eigen::Matrix3d R;
+        R.col(1) = y.normalized();
+        R.col(2) = zn;
+        R.col(0) = R.col(1).cross(zn);
+        pose.translate = W.topRightCorner<3, 1>().cast<float>();
+        pose.rotation = Quaternionf(Eigen::Quaterniond(R).normalized().cast<float>());
+        return pose.translate.allFinite();
+    }
+
     void readLight(int n, int li, const std::string &where) {
         if (li < 0 || size_t(li) >= m.lights.size()) fail(where, "light " + std::to_string(li) + " out of range (" + std::to_string(m.lights.size()) + " lights)");
         const tinygltf::Light &l = m.lights[size_t(li)];
         const std::string at = "/extensions/KHR_lights_punctual/lights/" + std::to_string(li);
-        if (l.type != "point") {
+        if (l.type != "point" && l.type != "spot") {
             out.warnings.push_back(fail.file + ": " + at + ": " + (l.type.empty() ? std::string("untyped") : l.type) +
-                                   " light skipped (trc renders point lights only)");
+                                   " light skipped (trc renders point and spot lights only)");
             return;
         }
         std::vector<double> color = l.color.empty() ? std::vector<double>{1, 1, 1} : l.color;
@@ -840,16 +857,37 @@ struct Loader {
         for (double c : color)
             if (!(c >= 0.0 && std::isfinite(c))) fail(at + "/color", "components must be finite and >= 0");
         if (!(l.intensity >= 0.0 && std::isfinite(l.intensity))) fail(at + "/intensity", "must be finite and >= 0");
+        if (l.range != 0.0) out.warnings.push_back(fail.file + ": " + at + "/range: ignored (trc's lights have no range)");
         PointLight p;
         // Candela taken as W/sr, one to one (docs/scene-format.md, glTF).
         p.intensity = Color3f(float(color[0] * l.intensity), float(color[1] * l.intensity), float(color[2] * l.intensity));
+        if (l.type == "spot") {
+            const double inner = l.spot.innerConeAngle, outer = l.spot.outerConeAngle;
+            if (!(outer > 0.0 && outer <= 0.5 * M_PI))
+                fail(at + "/spot/outerConeAngle", "must be in (0, pi/2] radians (got " + std::to_string(outer) + ")");
+            if (!(inner >= 0.0 && inner < outer))
+                fail(at + "/spot/innerConeAngle", "must be in [0, outerConeAngle) = [0, " + std::to_string(outer) + ") radians (got " + std::to_string(inner) + ")");
+            // glTF's cone angles are Mitsuba's beam width and cutoff angle (docs/algorithms.md §8.5).
+            p.spot = SpotCone{-Vector3f::UnitZ(), float(inner), float(outer)};
+        }
         if (!chainAnimated(n)) {
-            p.position = world(n, t0).topRightCorner<3, 1>().cast<float>();
+            const Matrix4d W = world(n, t0);
+            p.position = W.topRightCorner<3, 1>().cast<float>();
+            Similarity pose;
+            if (p.spot) {
+                if (!spotPose(W, pose)) fail(idx("/nodes", size_t(n)), "the spot light's transform is degenerate");
+                p.spot->direction = pose.vector(-Vector3f::UnitZ()).normalized();
+            }
         } else {
             for (int f = 0; f < out.frames; ++f) {
                 TransformKey key;
                 key.frame = float(f);
-                key.value.translate = world(n, frameTime(f)).topRightCorner<3, 1>().cast<float>();
+                const Matrix4d W = world(n, frameTime(f));
+                if (p.spot) {
+                    if (!spotPose(W, key.value)) fail(idx("/nodes", size_t(n)), "the spot light's transform is degenerate at frame " + std::to_string(f));
+                } else {
+                    key.value.translate = W.topRightCorner<3, 1>().cast<float>();
+                }
                 p.track.keys.push_back(key);
             }
         }
@@ -933,7 +971,7 @@ struct Loader {
         else if (!options.camera.empty()) fail("/cameras", "no camera or camera node named '" + options.camera + "' in the scene");
         else if (requireCamera) fail("/cameras", "the scene has no perspective camera (trc needs one to render a glTF file)");
         if (out.lights.empty() && std::none_of(out.materials.begin(), out.materials.end(), [](const Material &x) { return x.isEmitter(); }))
-            out.warnings.push_back(fail.file + ": the scene has no point light and no emissive material: it renders black");
+            out.warnings.push_back(fail.file + ": the scene has no point or spot light and no emissive material: it renders black");
         if (out.skippedDegenerateTriangles > 0)
             out.warnings.push_back(fail.file + ": skipped " + std::to_string(out.skippedDegenerateTriangles) + " degenerate triangles");
     }

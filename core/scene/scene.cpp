@@ -25,6 +25,18 @@ size_t Scene::triangleCount() const {
     return n;
 }
 
+nlohmann::json lightToJson(const PointLight &light, const Similarity &at) {
+    auto vec = [](const Vector3f &v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+    nlohmann::json j = {{"type", light.spot ? "spot" : "point"}, {"position", vec(at.point(light.position))}, {"intensity", vec(light.intensity)}};
+    if (light.spot) {
+        j["direction"] = vec(at.vector(light.spot->direction).normalized());
+        // Degrees in float, the inverse of degToRad: the degrees a scene gave come back as written (or within an ulp).
+        j["beam_width"] = light.spot->beamWidth / (kPi / 180.0f);
+        j["cutoff_angle"] = light.spot->cutoffAngle / (kPi / 180.0f);
+    }
+    return j;
+}
+
 namespace {
 
 // ---- Keyframes
@@ -192,7 +204,7 @@ Object readObject(const JsonReader &o, Context &ctx) {
 }
 
 /// {"name": N, "gltf": FILE, "lights": bool}: the glTF file's meshes as objects "N/node", its materials as "N/material"
-/// and, unless "lights" is false, its point lights (docs/scene-format.md, "glTF in a JSON scene").
+/// and, unless "lights" is false, its point and spot lights (docs/scene-format.md, "glTF in a JSON scene").
 void readGltfObject(const JsonReader &o, Context &ctx, std::map<std::string, size_t> &seen) {
     o.expectObject({"name", "gltf", "lights"});
     const std::string name = o.at("name").string();
@@ -224,13 +236,34 @@ void readGltfObject(const JsonReader &o, Context &ctx, std::map<std::string, siz
     ctx.scene.contentHash = hashBytes(&g.contentHash, sizeof g.contentHash, ctx.scene.contentHash);
 }
 
+/// A spot's cone: "direction" or "target" (exactly one) and the angles in degrees, defaults Mitsuba 3's (docs/scene-format.md, "Lights").
+SpotCone readSpotCone(const JsonReader &l, const Point3f &position) {
+    SpotCone cone;
+    const auto direction = l.find("direction"), target = l.find("target");
+    if (direction.has_value() == target.has_value())
+        l.fail(direction ? "give \"direction\" or \"target\", not both" : "a spot light needs \"direction\" or \"target\"");
+    const Vector3d axis = direction ? direction->vec3().cast<double>() : Vector3d((target->vec3() - position).cast<double>());
+    if (!(axis.norm() > 0.0)) (direction ? *direction : *target).fail(direction ? "must be a non-zero vector" : "must differ from position");
+    cone.direction = (axis / axis.norm()).cast<float>();
+    auto str = [](float v) { std::ostringstream o; o << v; return o.str(); };
+    const float cutoff = l.number("cutoff_angle", 20.0f);
+    if (!(cutoff > 0.0f && cutoff <= 180.0f)) l.at("cutoff_angle").fail("must be in (0, 180] degrees (got " + str(cutoff) + ")");
+    const float beam = l.number("beam_width", 0.75f * cutoff);
+    if (!(beam >= 0.0f && beam <= cutoff)) l.at("beam_width").fail("must be in [0, cutoff_angle] = [0, " + str(cutoff) + "] degrees (got " + str(beam) + ")");
+    cone.cutoffAngle = degToRad(cutoff);
+    cone.beamWidth = degToRad(beam);
+    return cone;
+}
+
 PointLight readLight(const JsonReader &l) {
-    l.expectObject({"type", "position", "intensity", "keys"});
     const std::string type = l.at("type").string();
-    if (type != "point") l.at("type").fail("unknown light type '" + type + "' (known: point)");
+    if (type == "point") l.expectObject({"type", "position", "intensity", "keys"});
+    else if (type == "spot") l.expectObject({"type", "position", "intensity", "keys", "direction", "target", "beam_width", "cutoff_angle"});
+    else l.at("type").fail("unknown light type '" + type + "' (known: point, spot)");
     PointLight light;
     light.position = l.at("position").vec3();
     light.intensity = l.at("intensity").color();
+    if (type == "spot") light.spot = readSpotCone(l, light.position);
     if (auto k = l.find("keys")) light.track = readTransformKeys(*k);
     return light;
 }

@@ -1,5 +1,5 @@
 // The scene description read from a JSON file (docs/scene-format.md): camera,
-// materials, objects with their keyframed transforms, point lights and the
+// materials, objects with their keyframed transforms, point and spot lights and the
 // optional render defaults. Everything is in model space; Accel places the
 // objects for a given frame.
 #pragma once
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,11 +50,24 @@ struct Object {
     int materialOf(size_t prim) const { return isSphere ? material : mesh.triangleMaterial[prim]; }
 };
 
+/// A spot light's cone (docs/algorithms.md §8.5): full intensity within beamWidth of the axis, falling off linearly in
+/// the angle to zero at cutoffAngle (Mitsuba 3's spot emitter).
+struct SpotCone {
+    Vector3f direction = -Vector3f::UnitZ(); ///< the axis, unit, in model space: the light's track turns it
+    float beamWidth = 0.0f;                  ///< radians, in [0, cutoffAngle]
+    float cutoffAngle = 0.0f;                ///< radians, in (0, pi]
+};
+
+/// A point light, or a spot light when it has a cone.
 struct PointLight {
     Point3f position = Point3f::Zero();
-    Color3f intensity = Color3f::Zero(); ///< radiant intensity per channel (W/sr)
-    TransformTrack track;                ///< applied to position
+    Color3f intensity = Color3f::Zero(); ///< radiant intensity per channel (W/sr); a spot's on its axis
+    TransformTrack track;                ///< applied to position and to a spot's direction
+    std::optional<SpotCone> spot;        ///< none: a point light, the same intensity in every direction
 };
+
+/// A light as a trc JSON scene writes it (docs/scene-format.md, "Lights"), placed by `at`: trc info and trc export.
+nlohmann::json lightToJson(const PointLight &light, const Similarity &at);
 
 struct Scene {
     std::string path;   ///< the scene file as given

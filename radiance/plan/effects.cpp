@@ -24,7 +24,10 @@ Effects analyzeEffects(const Scene &scene) {
         if (mat.bsdf && mat.bsdf->isGlossy()) e.glossyMaterials.push_back(mat.name);
     }
     e.pointLights = int(scene.lights.size());
-    for (const PointLight &l : scene.lights) e.movingPointLights += l.track.animated() ? 1 : 0;
+    for (const PointLight &l : scene.lights) {
+        e.movingPointLights += l.track.animated() ? 1 : 0;
+        e.spotLights += l.spot ? 1 : 0;
+    }
     e.cameraMoves = scene.camera.animated();
     return e;
 }
@@ -39,7 +42,8 @@ nlohmann::json Effects::toJson() const {
             {"lights_move", lightsMove()},
             {"lighting_changes", lightingChanges()},
             {"area_emitters", areaEmitters},
-            {"point_lights", pointLights}};
+            {"point_lights", pointLights},
+            {"spot_lights", spotLights}};
 }
 
 } // namespace trc

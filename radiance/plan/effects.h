@@ -17,10 +17,11 @@ struct Effects {
     std::vector<std::string> glossyMaterials;  ///< materials with a view-dependent lobe
     std::vector<std::string> movingObjects;    ///< objects whose transform changes
     std::vector<std::string> movingEmitters;   ///< moving objects that carry an emitter material
-    int movingPointLights = 0;
+    int movingPointLights = 0;  ///< point and spot lights whose track changes
     bool cameraMoves = false;
     int areaEmitters = 0;  ///< objects with an emitter material
-    int pointLights = 0;
+    int pointLights = 0;   ///< point and spot lights
+    int spotLights = 0;    ///< of which spots
 
     bool glossy() const { return !glossyMaterials.empty(); }
     bool lightsMove() const { return !movingEmitters.empty() || movingPointLights > 0; }

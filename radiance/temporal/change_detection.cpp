@@ -163,13 +163,14 @@ RecordView viewAt(const RecordView &v, const Similarity &d) {
 ChangeSources::ChangeSources(const Scene &scene, int first, int last) : first_(first), last_(std::max(first, last)) {
     const int frames = last_ - first_ + 2; // bounds at first..last + 1
     std::vector<std::pair<const TransformTrack *, Box3f>> lights; // every emitter, for the hits' shadow rays
-    auto add = [&](const TransformTrack &track, const Box3f &model, bool emitter, int object) {
+    // reach: at least how far from its origin the source's motion acts (a spot's turn sweeps its light over the scene).
+    auto add = [&](const TransformTrack &track, const Box3f &model, bool emitter, int object, float reach = 0.0f) {
         Source s;
         s.emitter = emitter;
         s.object = object;
         if (emitter) s.light = lights.size() - 1;
         for (int t = first_; t < first_ + frames; ++t) s.bounds.push_back(movedBox(model, track.eval(float(t))));
-        const float radius = std::max(model.min().norm(), model.max().norm());
+        const float radius = std::max({model.min().norm(), model.max().norm(), reach});
         uint32_t run = 0;
         StepMotion before;
         for (int t = first_; t <= last_; ++t) {
@@ -187,10 +188,16 @@ ChangeSources::ChangeSources(const Scene &scene, int first, int last) : first_(f
         if (e) lights.emplace_back(&o.track, modelBounds(o));
         if (o.track.animated()) add(o.track, modelBounds(o), e, int(i));
     }
+    // A spot that turns by angle a moves its light by a d over a surface at distance d (docs/algorithms.md §1.8): the
+    // scene's size at the first frame bounds d, so a turn counts in its rate (otherwise a spot is taken as a point light).
+    Box3f world;
+    for (const Object &o : scene.objects) world.extend(movedBox(modelBounds(o), o.track.eval(float(first_))));
+    for (const PointLight &l : scene.lights) world.extend(l.track.eval(float(first_)).point(l.position));
+    const float sceneSize = world.isEmpty() ? 0.0f : world.diagonal().norm();
     for (const PointLight &l : scene.lights) {
         const Box3f point(l.position, l.position);
         lights.emplace_back(&l.track, point);
-        if (l.track.animated()) add(l.track, point, true, -1);
+        if (l.track.animated()) add(l.track, point, true, -1, l.spot ? sceneSize : 0.0f);
     }
     lightCount_ = lights.size();
     for (int t = first_; t < first_ + frames; ++t)

@@ -55,8 +55,8 @@ Box3f movedBox(const Box3f &b, const Similarity &d);
 /// joined with its image, since the hits may sit on static objects or on the record's own; the sample hits stay.
 RecordView viewAt(const RecordView &v, const Similarity &d);
 
-/// The things that can change light between two frames: animated objects (emitting or not) and animated point
-/// lights, with their bounds at every frame of a sequence and, over every step t -> t + 1, whether they move and
+/// The things that can change light between two frames: animated objects (emitting or not) and animated point and
+/// spot lights, with their bounds at every frame of a sequence and, over every step t -> t + 1, whether they move and
 /// the run of alike steps (at rest, or moving at rates within a factor of 2) the step belongs to.
 class ChangeSources {
 public:

@@ -74,6 +74,10 @@ TEST_CASE("trc export of a JSON scene with motion (sliding-sphere frame 10) rend
     checkRoundTrip(std::string(TRC_SOURCE_DIR) + "/scenes/sliding-sphere.json", 10);
 }
 
+TEST_CASE("trc export of a scene with moving spot lights (spot-light-box frame 6) renders the same pt pixels", "[cli][export]") {
+    checkRoundTrip(std::string(TRC_SOURCE_DIR) + "/tests/scenes/spot-light-box.json", 6);
+}
+
 TEST_CASE("trc export refuses bad input with one line, exit status 2, and writes nothing", "[cli][export]") {
     test::TempDir dir;
     const std::string scene = std::string(TRC_SOURCE_DIR) + "/scenes/sliding-sphere.json", out = dir.file("out");

@@ -204,6 +204,32 @@ TEST_CASE("an object needs exactly one shape and unique names", "[bad-input]") {
 
 TEST_CASE("an unknown light type", "[bad-input]") {
     test::TempDir dir;
-    CHECK(contains(errorFor(dir, sceneWith("", "", R"(, "lights": [{"type": "spot", "position": [0, 0, 0], "intensity": [1, 1, 1]}])")),
-                   "lights[0].type: unknown light type 'spot'"));
+    CHECK(contains(errorFor(dir, sceneWith("", "", R"(, "lights": [{"type": "area", "position": [0, 0, 0], "intensity": [1, 1, 1]}])")),
+                   "lights[0].type: unknown light type 'area' (known: point, spot)"));
+}
+
+TEST_CASE("a bad spot light names the key: its axis, its angles, and spot keys on a point light", "[bad-input]") {
+    test::TempDir dir;
+    auto spot = [&](const std::string &keys) {
+        return errorFor(dir, sceneWith("", "", R"(, "lights": [{"type": "spot", "position": [0, 1, 0], "intensity": [1, 1, 1])" +
+                                                   (keys.empty() ? "" : ", " + keys) + "}]"));
+    };
+    const std::string axis = R"("direction": [0, -1, 0], )";
+    CHECK(contains(spot(""), "lights[0]: a spot light needs \"direction\" or \"target\""));
+    CHECK(contains(spot(R"("direction": [0, -1, 0], "target": [0, 0, 0])"), "lights[0]: give \"direction\" or \"target\", not both"));
+    CHECK(contains(spot(R"("direction": [0, 0, 0])"), "lights[0].direction: must be a non-zero vector"));
+    CHECK(contains(spot(R"("target": [0, 1, 0])"), "lights[0].target: must differ from position"));
+    CHECK(contains(spot(R"("direction": [0, -1])"), "lights[0].direction: expected an array of 3 numbers"));
+    CHECK(contains(spot(axis + R"("cutoff_angle": 0)"), "lights[0].cutoff_angle: must be in (0, 180] degrees (got 0)"));
+    CHECK(contains(spot(axis + R"("cutoff_angle": -5)"), "lights[0].cutoff_angle: must be in (0, 180] degrees (got -5)"));
+    CHECK(contains(spot(axis + R"("cutoff_angle": 181)"), "lights[0].cutoff_angle: must be in (0, 180] degrees (got 181)"));
+    CHECK(contains(spot(axis + R"("cutoff_angle": "wide")"), "lights[0].cutoff_angle: expected a number"));
+    CHECK(contains(spot(axis + R"("cutoff_angle": 30, "beam_width": 31)"), "lights[0].beam_width: must be in [0, cutoff_angle] = [0, 30] degrees (got 31)"));
+    CHECK(contains(spot(axis + R"("beam_width": -1)"), "lights[0].beam_width: must be in [0, cutoff_angle] = [0, 20] degrees (got -1)"));
+    CHECK(contains(spot(axis + R"("beam_width": 25)"), "lights[0].beam_width: must be in [0, cutoff_angle] = [0, 20] degrees (got 25)")); // the default cutoff
+    CHECK(contains(spot(axis + R"("cone": 30)"), "lights[0].cone: unknown key"));
+    CHECK(contains(errorFor(dir, sceneWith("", "", R"(, "lights": [{"type": "point", "position": [0, 1, 0], "intensity": [1, 1, 1], "direction": [0, -1, 0]}])")),
+                   "lights[0].direction: unknown key"));
+    // A NaN cannot be written in JSON; a number beyond a float is out of range.
+    CHECK(contains(spot(axis + R"("cutoff_angle": 1e39)"), "lights[0].cutoff_angle: number out of range"));
 }

@@ -335,35 +335,71 @@ TEST_CASE("glTF: an animated camera gets one key per frame, and --camera picks o
     CHECK_THROWS_WITH(load(dir, g, o), Catch::Contains("/cameras") && Catch::Contains("nowhere"));
 }
 
-TEST_CASE("glTF: a KHR_lights_punctual point light, its position through the hierarchy, and spot lights skipped", "[gltf]") {
+TEST_CASE("glTF: a KHR_lights_punctual point light, its position through the hierarchy, range and directional lights warned of", "[gltf]") {
     test::TempDir dir;
     GltfBuilder g = quadFile();
-    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 8}},
-                                                         {{"type", "spot"}, {"intensity", 3}, {"spot", {{"outerConeAngle", 0.5}}}}};
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 8}, {"range", 5}},
+                                                         {{"type", "directional"}, {"intensity", 3}}};
     const int lamp = g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {1, 2, 3}}}, false);
-    const int spot = g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}}, false);
-    g.j["nodes"][2] = {{"translation", {0, 1, 0}}, {"children", {lamp, spot}}};
+    const int sun = g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}}, false);
+    g.j["nodes"][2] = {{"translation", {0, 1, 0}}, {"children", {lamp, sun}}};
     const Scene s = load(dir, g);
     REQUIRE(s.lights.size() == 1);
     checkPoint(s.lights[0].position, 1, 3, 3);
+    CHECK(!s.lights[0].spot);
     CHECK(s.lights[0].intensity[0] == Approx(8.0f)); // candela as W/sr, one to one
     CHECK(s.lights[0].intensity[1] == Approx(4.0f));
     CHECK(s.lights[0].intensity[2] == Approx(2.0f));
-    CHECK(std::count_if(s.warnings.begin(), s.warnings.end(), [](const std::string &w) { return contains(w, "spot light skipped"); }) == 1);
+    auto warned = [&](const std::string &part) { return std::count_if(s.warnings.begin(), s.warnings.end(), [&](const std::string &w) { return contains(w, part); }); };
+    CHECK(warned("/extensions/KHR_lights_punctual/lights/1: directional light skipped") == 1);
+    CHECK(warned("/extensions/KHR_lights_punctual/lights/0/range: ignored") == 1);
 }
 
-TEST_CASE("glTF: an animated point light moves with its node", "[gltf]") {
+TEST_CASE("glTF: a spot light points down its node's -Z through a rotated hierarchy, with its cone angles and glTF's defaults", "[gltf]") {
     test::TempDir dir;
     GltfBuilder g = quadFile();
+    const double h = std::sqrt(0.5);
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "spot"}, {"intensity", 3}, {"spot", {{"innerConeAngle", 0.2}, {"outerConeAngle", 0.6}}}},
+                                                         {{"type", "spot"}, {"spot", nlohmann::json::object()}}};
+    // The child turns -Z by 90 degrees about y to -X, the parent -X by 90 degrees about z to -Y.
+    const int spot = g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {1, 2, 3}}, {"rotation", {0, h, 0, h}}}, false);
+    const int plain = g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}}, false);
+    g.j["nodes"][2] = {{"translation", {0, 1, 0}}, {"rotation", {0, 0, h, h}}, {"children", {spot, plain}}};
+    const Scene s = load(dir, g);
+    REQUIRE(s.lights.size() == 2);
+    REQUIRE(s.lights[0].spot);
+    checkPoint(s.lights[0].position, -2, 2, 3); // (0, 1, 0) + Rz(90) (1, 2, 3)
+    checkPoint(s.lights[0].spot->direction, 0, -1, 0);
+    CHECK(s.lights[0].spot->beamWidth == 0.2f); // innerConeAngle, radians
+    CHECK(s.lights[0].spot->cutoffAngle == 0.6f); // outerConeAngle
+    CHECK(s.lights[0].intensity[0] == Approx(3.0f));
+    REQUIRE(s.lights[1].spot);
+    checkPoint(s.lights[1].spot->direction, 0, 0, -1); // the parent's turn about z leaves -Z as it is
+    CHECK(s.lights[1].spot->beamWidth == 0.0f);                  // glTF's default innerConeAngle
+    CHECK(s.lights[1].spot->cutoffAngle == Approx(kPi / 4.0f));   // and outerConeAngle
+}
+
+TEST_CASE("glTF: an animated spot turns with its node", "[gltf]") {
+    test::TempDir dir;
+    GltfBuilder g = quadFile();
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "spot"}, {"spot", {{"outerConeAngle", 0.5}}}}};
+    const double h = std::sqrt(0.5);
     const int in = g.scalars({0, 1});
-    const int out = g.vec3({0, 0, 2, 4, 0, 2});
-    g.j["animations"] = animation(in, out, "LINEAR", 2, "translation");
+    const int out = g.vec4({0, 0, 0, 1, 0, float(h), 0, float(h)}); // 0 -> 90 degrees about y
+    g.j["animations"] = animation(in, out, "LINEAR", 2, "rotation");
     SceneOptions o;
     o.fps = 2;
     const Scene s = load(dir, g, o);
     REQUIRE(s.lights.size() == 1);
+    REQUIRE(s.lights[0].spot);
     CHECK(s.lights[0].track.animated());
-    checkPoint(s.lights[0].track.eval(1.0f).point(s.lights[0].position), 2, 0, 2);
+    const PointLight &l = s.lights[0];
+    for (int f = 0; f < 3; ++f) {
+        const double a = 0.25 * kPi * f; // 45 degrees a frame
+        INFO("frame " << f);
+        checkPoint(l.track.eval(float(f)).point(l.position), 0, 0, 2);
+        checkPoint(l.track.eval(float(f)).vector(l.spot->direction), float(-std::sin(a)), 0, float(-std::cos(a)));
+    }
 }
 
 TEST_CASE("glTF: skins and morph targets render the rest pose with one warning each", "[gltf]") {
@@ -574,6 +610,23 @@ TEST_CASE("glTF bad input: an animated node below a static non-uniform scale", "
     const std::string msg = errorFor(dir, g.text());
     CHECK(contains(msg, "/nodes/0"));
     CHECK(contains(msg, "not a translation, rotation and uniform scale"));
+}
+
+TEST_CASE("glTF bad input: a spot's cone angles outside 0 <= inner < outer <= pi/2 name the JSON path", "[gltf][bad-input]") {
+    test::TempDir dir;
+    auto withCone = [&](double inner, double outer) {
+        GltfBuilder g = quadFile();
+        g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "spot"}, {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}}};
+        return g.text();
+    };
+    const std::string at = "/extensions/KHR_lights_punctual/lights/0/spot/";
+    CHECK(contains(errorFor(dir, withCone(0.1, 1.6)), at + "outerConeAngle: must be in (0, pi/2] radians"));
+    CHECK(contains(errorFor(dir, withCone(0.0, 0.0)), at + "outerConeAngle: must be in (0, pi/2] radians"));
+    CHECK(contains(errorFor(dir, withCone(0.0, -0.5)), at + "outerConeAngle"));
+    CHECK(contains(errorFor(dir, withCone(0.8, 0.5)), at + "innerConeAngle: must be in [0, outerConeAngle)"));
+    CHECK(contains(errorFor(dir, withCone(0.5, 0.5)), at + "innerConeAngle"));
+    CHECK(contains(errorFor(dir, withCone(-0.1, 0.5)), at + "innerConeAngle"));
+    CHECK_NOTHROW(loadScene(test::writeFile(dir.file("edge.gltf"), withCone(0.0, 1.5707963267948966)))); // pi/2 itself is allowed
 }
 
 TEST_CASE("glTF bad input: no camera", "[gltf][bad-input]") {

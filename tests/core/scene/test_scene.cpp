@@ -89,3 +89,23 @@ TEST_CASE("smooth normals average the faces around a vertex", "[scene]") {
     // Vertex 0 is on the ridge: its normal points straight up.
     CHECK((m.normals[0] - Vector3f(0, 1, 0)).norm() < 1e-5f);
 }
+
+TEST_CASE("a spot light's axis from direction or target, its angles in degrees, Mitsuba's defaults, and point lights without a cone", "[scene]") {
+    const Scene s = parseScene(R"({"camera": {"keys": [{"eye": [0, 0, 1], "target": [0, 0, 0]}]}, "objects": [],
+        "lights": [{"type": "spot", "position": [1, 2, 3], "intensity": [1, 1, 1], "direction": [0, -2, 0], "beam_width": 10, "cutoff_angle": 40},
+                   {"type": "spot", "position": [1, 2, 3], "intensity": [1, 1, 1], "target": [4, 2, -1]},
+                   {"type": "spot", "position": [0, 0, 0], "intensity": [1, 1, 1], "direction": [1, 0, 0], "cutoff_angle": 60},
+                   {"type": "point", "position": [0, 0, 0], "intensity": [1, 1, 1]}]})",
+                               "spots.json");
+    REQUIRE(s.lights.size() == 4);
+    REQUIRE(s.lights[0].spot);
+    CHECK((s.lights[0].spot->direction - Vector3f(0, -1, 0)).norm() < 1e-7f);
+    CHECK(s.lights[0].spot->beamWidth == degToRad(10.0f));
+    CHECK(s.lights[0].spot->cutoffAngle == degToRad(40.0f));
+    REQUIRE(s.lights[1].spot);
+    CHECK((s.lights[1].spot->direction - Vector3f(0.6f, 0, -0.8f)).norm() < 1e-6f); // (3, 0, -4) / 5
+    CHECK(s.lights[1].spot->cutoffAngle == degToRad(20.0f));                       // Mitsuba's default
+    CHECK(s.lights[1].spot->beamWidth == degToRad(15.0f));                         // 3/4 of the cutoff
+    CHECK(s.lights[2].spot->beamWidth == degToRad(45.0f));
+    CHECK(!s.lights[3].spot);
+}

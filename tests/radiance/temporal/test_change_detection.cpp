@@ -1,7 +1,7 @@
 // Change detection during a record's life (radiance/temporal/change_detection.h, docs/algorithms.md §1.8): the
 // views of real gathers in two closed rooms, a lamp that appears in one of them, an occluder that moves under the
-// other's lamp, an object that moves outside both; and whole sequences where an object enters the view, or only
-// the camera moves.
+// other's lamp, an object that moves outside both; a spot that turns in place; and whole sequences where an object
+// enters the view, or only the camera moves.
 #include "core/render/emitters.h"
 #include "core/util/rng.h"
 #include "radiance/temporal/change_detection.h"
@@ -199,4 +199,24 @@ TEST_CASE("change detection: camera motion alone ends no life", "[temporal][chan
         CHECK(f.stats.expired == 0); // no delta_t_max, and nothing changes the light: every record lives on
     }
     CHECK(frames.back().stats.alive >= frames.front().stats.alive);
+}
+
+TEST_CASE("change detection: a spot that turns in place moves at a rate, so a faster turn is a new motion, where a point light's is not", "[temporal][change]") {
+    // Both lights are at the origin of their keys, which hold them at (0, 2, 0) (as a glTF light's keys do) and turn them
+    // about the y axis: 5 degrees a frame over frames 0-2, 15 a frame over 2-4. The spot's light sweeps the floor (a rate
+    // of angle x scene size); the point light's stays where it was.
+    const std::string keys = R"("keys": [{"frame": 0, "translate": [0, 2, 0]}, {"frame": 2, "translate": [0, 2, 0], "rotate": [0, 1, 0, 10]},
+                                         {"frame": 4, "translate": [0, 2, 0], "rotate": [0, 1, 0, 40]}])";
+    const Scene scene = parseScene(R"({"camera": {"keys": [{"eye": [0, 1, 3], "target": [0, 1, 0]}]},
+        "materials": {"d": {"type": "diffuse"}},
+        "objects": [{"name": "floor", "quad": {"origin": [-2, 0, 2], "edge_u": [4, 0, 0], "edge_v": [0, 0, -4]}, "material": "d"}],
+        "lights": [{"type": "spot", "position": [0, 0, 0], "intensity": [1, 1, 1], "direction": [1, -1, 0], )" + keys + R"(},
+                   {"type": "point", "position": [0, 0, 0], "intensity": [1, 1, 1], )" + keys + "}]}",
+                                   "turning-spot.json");
+    const ChangeSources sources(scene, 0, 4);
+    REQUIRE(sources.size() == 2); // the spot, then the point light: the moving sources in the scene's order
+    CHECK(!sources.motionChanged(0, 0, 1));
+    CHECK(sources.motionChanged(0, 0, 2)); // 15 degrees a frame against 5: not alike
+    CHECK(!sources.motionChanged(0, 2, 3));
+    CHECK(!sources.motionChanged(1, 0, 2)); // a point light that turns about itself sends the same light
 }

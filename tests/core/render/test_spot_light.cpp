@@ -121,7 +121,9 @@ TEST_CASE("a spot's keys move its position and turn its axis", "[spot]") {
 
 TEST_CASE("a spot whose beam and cutoff are 180 degrees renders the point light's pixels bit for bit", "[spot]") {
     const std::string point = R"({"type": "point", "position": [0.2, 2, -0.1], "intensity": [3, 2, 1]})";
-    const std::string spot = R"({"type": "spot", "position": [0.2, 2, -0.1], "intensity": [3, 2, 1], "direction": [0.3, -1, 0.2],
+    // Its axis points up and aside, so that the floor under it lies at 60 to 180 degrees from it: a cone that fell short of
+    // the whole sphere anywhere would show.
+    const std::string spot = R"({"type": "spot", "position": [0.2, 2, -0.1], "intensity": [3, 2, 1], "direction": [1, 0.6, 0.2],
                                  "beam_width": 180, "cutoff_angle": 180})";
     const std::string narrow = R"({"type": "spot", "position": [0.2, 2, -0.1], "intensity": [3, 2, 1], "direction": [0.3, -1, 0.2],
                                    "beam_width": 20, "cutoff_angle": 35})";

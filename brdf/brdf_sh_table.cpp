@@ -88,15 +88,6 @@ struct LobeQuadrature {
     }
 };
 
-/// Cubic Lagrange weights on 4 uniform nodes at offsets 0, 1, 2, 3 for position t (in node units): the theta_o
-/// interpolation of docs/algorithms.md §2.3.
-void lagrange4(double t, double w[4]) {
-    w[0] = -(t - 1) * (t - 2) * (t - 3) / 6.0;
-    w[1] = t * (t - 2) * (t - 3) / 2.0;
-    w[2] = -t * (t - 1) * (t - 3) / 2.0;
-    w[3] = t * (t - 1) * (t - 2) / 6.0;
-}
-
 } // namespace
 
 double BrdfShTable::nodeTheta(int k) const { return (k + 0.5) * (0.5 * M_PI) / thetaOCount; }
@@ -122,20 +113,48 @@ BrdfShTable buildBrdfShTable(const Bsdf &bsdf, int order, const BrdfShOptions &o
     return t;
 }
 
-void brdfShCoefficients(const BrdfShTable &table, double thetaO, double phiO, float *out) {
-    const int K = table.thetaOCount, zonal = table.zonalCount();
+NodeStencil cubicStencil(double u, int nodes) {
+    NodeStencil s;
+    s.count = 4;
+    s.first = std::clamp(int(std::floor(u)) - 1, 0, nodes - 4);
+    // Cubic Lagrange weights on the nodes first .. first + 3 at t = u - first (in node units; docs/algorithms.md §2.3).
+    const double t = u - s.first;
+    s.w[0] = -(t - 1) * (t - 2) * (t - 3) / 6.0;
+    s.w[1] = t * (t - 2) * (t - 3) / 2.0;
+    s.w[2] = -t * (t - 1) * (t - 3) / 2.0;
+    s.w[3] = t * (t - 1) * (t - 2) / 6.0;
+    return s;
+}
+
+NodeStencil linearStencil(double u, int nodes) {
+    NodeStencil s;
+    s.count = 2;
+    u = std::clamp(u, 0.0, nodes - 1.0);
+    s.first = std::min(int(u), nodes - 2);
+    s.w[1] = u - s.first;
+    s.w[0] = 1.0 - s.w[1];
+    return s;
+}
+
+NodeStencil thetaOCubicStencil(const BrdfShTable &table, double thetaO) {
     // Node coordinate u: node k sits at u = k. theta_o is clamped to the table's range [0, pi/2] (past it the cubic
     // would extrapolate), so the 4-node stencil extrapolates by at most half a cell at either end (docs/algorithms.md §2.3).
-    const double u = std::clamp(thetaO, 0.0, 0.5 * M_PI) / (0.5 * M_PI) * K - 0.5;
-    const int first = std::clamp(int(std::floor(u)) - 1, 0, K - 4);
-    double w[4];
-    lagrange4(u - first, w);
+    return cubicStencil(std::clamp(thetaO, 0.0, 0.5 * M_PI) / (0.5 * M_PI) * table.thetaOCount - 0.5, table.thetaOCount);
+}
+
+NodeStencil thetaOLinearStencil(const BrdfShTable &table, double thetaO) {
+    return linearStencil(thetaO / (0.5 * M_PI) * table.thetaOCount - 0.5, table.thetaOCount);
+}
+
+void brdfShCoefficients(const BrdfShTable &table, double thetaO, double phiO, float *out) {
+    const int zonal = table.zonalCount();
+    const NodeStencil st = thetaOCubicStencil(table, thetaO);
     std::fill(out, out + size_t(table.order) * table.order * 3, 0.0f);
     for (int l = 0; l < table.order; ++l)
         for (int m = 0; m <= l; ++m)
             for (int c = 0; c < 3; ++c) {
                 double v = 0.0;
-                for (int s = 0; s < 4; ++s) v += w[s] * table.coeffs[(size_t(first + s) * zonal + BrdfShTable::zonalIndex(l, m)) * 3 + c];
+                for (int s = 0; s < 4; ++s) v += st.w[s] * table.coeffs[(size_t(st.first + s) * zonal + BrdfShTable::zonalIndex(l, m)) * 3 + c];
                 out[shIndex(l, m) * 3 + c] = float(v);
             }
     // f(theta_o, phi_o) = D(Rz(phi_o)) f(theta_o, 0) for an isotropic BRDF (docs/algorithms.md §2.3, 4.5).
@@ -150,13 +169,10 @@ std::vector<float> brdfShCoefficients(const BrdfShTable &table, double thetaO, d
 
 Eigen::Array3d bandLimitError(const BrdfShTable &table, int n, double thetaO) {
     if (n < 1 || n > table.order) throw std::invalid_argument("bandLimitError: order " + std::to_string(n) + " outside the table");
-    const int K = table.thetaOCount;
-    const double u = std::clamp(thetaO / (0.5 * M_PI) * K - 0.5, 0.0, K - 1.0);
-    const int k0 = std::min(int(u), K - 2);
-    const double t = u - k0;
+    const NodeStencil st = thetaOLinearStencil(table, thetaO);
     Eigen::Array3d e;
     for (int c = 0; c < 3; ++c)
-        e[c] = (1 - t) * table.bandLimitErr[(size_t(k0) * table.order + n - 1) * 3 + c] + t * table.bandLimitErr[(size_t(k0 + 1) * table.order + n - 1) * 3 + c];
+        e[c] = st.w[0] * table.bandLimitErr[(size_t(st.first) * table.order + n - 1) * 3 + c] + st.w[1] * table.bandLimitErr[(size_t(st.first + 1) * table.order + n - 1) * 3 + c];
     return e;
 }
 

@@ -69,6 +69,22 @@ BrdfShLobe projectBrdfLobe(const Bsdf &bsdf, int order, double thetaO, const Brd
 /// (measured <= 6e-6), below the band-limit error of every lobe whose band-limit error exceeds float precision.
 BrdfShTable buildBrdfShTable(const Bsdf &bsdf, int order, const BrdfShOptions &options = {});
 
+/// Interpolation weights on uniform nodes (node k at coordinate u = k): weight w[i] for node first + i, i < count.
+struct NodeStencil {
+    int first = 0;
+    int count = 0; ///< 2 (linear) or 4 (cubic)
+    double w[4] = {0, 0, 0, 0};
+};
+/// Cubic (4-point Lagrange) weights at u on `nodes` >= 4 nodes; the stencil is clamped inside [0, nodes - 1], so it
+/// extrapolates where u is outside [1, nodes - 2] (docs/algorithms.md §2.3).
+NodeStencil cubicStencil(double u, int nodes);
+/// Linear weights at u clamped to [0, nodes - 1], nodes >= 2.
+NodeStencil linearStencil(double u, int nodes);
+/// The theta_o stencils of the table's lookups: cubic for the coefficients (theta_o clamped to [0, pi/2]), linear for
+/// the band-limit error (clamped to the nodes' range).
+NodeStencil thetaOCubicStencil(const BrdfShTable &table, double thetaO);
+NodeStencil thetaOLinearStencil(const BrdfShTable &table, double thetaO);
+
 /// All order^2 coefficients f_lm(theta_o, phi_o), RGB interleaved: out[shIndex(l, m) * 3 + c].
 /// Cubic (4-point Lagrange) interpolation in theta_o, then the z-rotation by phi_o. theta_o is clamped to the
 /// table's range [0, pi/2]: a view below the horizon reflects nothing, which is the caller's to apply.

@@ -4,6 +4,7 @@
 #include "brdf/phong.h"
 #include "core/sh/gauss_legendre.h"
 #include "core/sh/sh_basis.h"
+#include "tests/support/brdf_quadrature.h"
 #include "tests/support/test_sh_util.h"
 
 #include <catch2/catch.hpp>
@@ -12,38 +13,8 @@
 
 using namespace trc;
 
-namespace {
-
-/// Independent brute force: f_lm(wo) for all n^2 coefficients (channel 0), Gauss-Legendre in cos(theta_i)
-/// over [0, 1] x uniform phi_i (the table integrates in theta_i with other nodes and uses Fourier sums).
-std::vector<double> bruteForceCoefficients(const Bsdf &b, int order, double thetaO, double phiO, int nMu = 300, int nPhi = 1024) {
-    std::vector<double> f(shCount(order - 1), 0.0), y(f.size()), x, w;
-    gaussLegendre(nMu, x, w);
-    const Eigen::Vector3f wo(float(std::sin(thetaO) * std::cos(phiO)), float(std::sin(thetaO) * std::sin(phiO)), float(std::cos(thetaO)));
-    for (int i = 0; i < nMu; ++i) {
-        const double mu = 0.5 * (x[i] + 1), sinT = std::sqrt(1 - mu * mu);
-        for (int j = 0; j < nPhi; ++j) {
-            const double phi = 2 * M_PI * (j + 0.5) / nPhi;
-            const Eigen::Vector3d d(sinT * std::cos(phi), sinT * std::sin(phi), mu);
-            const double g = b.eval(d.cast<float>(), wo)[0] * mu;
-            if (g == 0) continue;
-            shEvalBasis(order - 1, d, y.data());
-            for (size_t k = 0; k < f.size(); ++k) f[k] += 0.5 * w[i] * (2 * M_PI / nPhi) * g * y[k];
-        }
-    }
-    return f;
-}
-
-double relativeL2(const std::vector<float> &table, const std::vector<double> &ref) {
-    double d2 = 0, n2 = 0;
-    for (size_t k = 0; k < ref.size(); ++k) {
-        d2 += (table[k * 3] - ref[k]) * (table[k * 3] - ref[k]);
-        n2 += ref[k] * ref[k];
-    }
-    return std::sqrt(d2 / n2);
-}
-
-} // namespace
+using test::bruteForceCoefficients;
+using test::relativeL2;
 
 TEST_CASE("BRDF SH tables match brute-force quadrature at random theta_o and phi_o within the stated 2e-5", "[sh][brdf]") {
     const Phong phong(Color3f::Constant(0.1f), Color3f::Constant(0.8f), 40.0f);

@@ -16,6 +16,7 @@ add_executable(trc_tests
   apps/test_export.cpp
   brdf/test_brdf.cpp
   brdf/test_brdf_sampling.cpp
+  brdf/test_roughness_sh_table.cpp
   brdf/test_sh_brdf.cpp
   core/image/test_flicker.cpp
   core/image/test_image.cpp

@@ -110,4 +110,11 @@ Color3f outgoingRadiance(const float *local, const BrdfShTable &table, const Vec
     return L.max(0.0).cast<float>();
 }
 
+// Krivanek et al. 2005 eq. 4 with f_lm = d L_lm + s S_lm(alpha) (docs/algorithms.md §2.3.1), clamped >= 0.
+Color3f outgoingRadiance(const float *local, const RoughnessShTable &table, int order, const GGX &ggx, const Vector3f &woLocal, float *scratch) {
+    if (!(woLocal.z() > 0.0f)) return Color3f::Zero();
+    const double thetaO = std::acos(std::clamp(double(woLocal.z()), -1.0, 1.0)), phiO = std::atan2(double(woLocal.y()), double(woLocal.x()));
+    return roughnessShReflect(table, local, order, ggx.diffuseReflectance(), ggx.specularReflectance(), ggx.alpha(), thetaO, phiO, scratch).max(0.0f);
+}
+
 } // namespace trc

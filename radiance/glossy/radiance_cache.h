@@ -13,6 +13,8 @@
 #pragma once
 
 #include "brdf/brdf_sh_table.h"
+#include "brdf/ggx.h"
+#include "brdf/roughness_sh_table.h"
 #include "radiance/glossy/radiance_record.h"
 #include "radiance/cache/record_cache.h"
 
@@ -69,5 +71,8 @@ private:
 /// ringing can go negative). 0 for woLocal at or below the shading hemisphere (woLocal.z <= 0, possible with smooth
 /// normals), where every BRDF is 0. scratch holds table.order^2 * 3 floats.
 Color3f outgoingRadiance(const float *local, const BrdfShTable &table, const Vector3f &woLocal, float *scratch);
+/// The same for a textured material's GGX at one point, from the table over roughness: bands 0..order-1 of `local`,
+/// f_lm = diffuse L_lm + specular S_lm(alpha) (docs/algorithms.md §2.3.1); scratch holds order^2 floats.
+Color3f outgoingRadiance(const float *local, const RoughnessShTable &table, int order, const GGX &ggx, const Vector3f &woLocal, float *scratch);
 
 } // namespace trc

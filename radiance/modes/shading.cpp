@@ -84,8 +84,10 @@ struct IndirectShader {
 
     /// The interpolated term `lookup` gives at sp (nullopt where no record is usable), or the pixel's
     /// earlier one on the same surface with --lookups per-pixel.
-    template <class Lookup> std::optional<Color3f> interpolated(ShadingTile &tile, uint64_t pixel, const ShadingPoint &sp, Lookup &&lookup) const {
-        const bool perPixel = c.cs.lookups == LookupRate::PerPixel;
+    /// A `pointwise` term depends on the point's own BSDF, not only on its surface: no sample shares it.
+    template <class Lookup>
+    std::optional<Color3f> interpolated(ShadingTile &tile, uint64_t pixel, const ShadingPoint &sp, Lookup &&lookup, bool pointwise = false) const {
+        const bool perPixel = c.cs.lookups == LookupRate::PerPixel && !pointwise;
         if (perPixel && tile.memo.serves(pixel, sp)) {
             ++tile.lookups.reused;
             return tile.memo.value;
@@ -104,15 +106,20 @@ struct IndirectShader {
     }
 
     /// sum lambda_lm f_lm(wo) from the radiance records; nullopt where none is usable.
+    /// A textured material's point reads the table over roughness with its own GGX (docs/algorithms.md §7.8).
     std::optional<Color3f> radianceTerm(const ShadingPoint &sp, LookupCounters &lookups) const {
-        const BrdfShTable &table = c.plan.tables[sp.materialIndex];
+        const int order = c.plan.order[sp.materialIndex];
         thread_local std::vector<float> scratch;
-        const size_t count = size_t(table.order) * size_t(table.order) * 3;
+        const size_t count = size_t(order) * size_t(order) * 3;
         if (scratch.size() < 2 * count) scratch.resize(2 * count);
         float *local = scratch.data(), *work = scratch.data() + count;
         const RadianceInterpolation in =
-            timedLookup(lookups.radiance, [&] { return caches.radiance.interpolate(sp.hit.p, sp.frame, table.order, local, work, lookups.rotation); });
-        if (in.weightSum > 0.0f) return outgoingRadiance(local, table, sp.woLocal, work);
+            timedLookup(lookups.radiance, [&] { return caches.radiance.interpolate(sp.hit.p, sp.frame, order, local, work, lookups.rotation); });
+        if (in.weightSum > 0.0f) {
+            // The plan gives radiance records to textured GGX materials only (texturedRadianceCacheable).
+            if (sp.material->textured) return outgoingRadiance(local, c.plan.roughness, order, static_cast<const GGX &>(*sp.bsdf), sp.woLocal, work);
+            return outgoingRadiance(local, c.plan.tables[sp.materialIndex], sp.woLocal, work);
+        }
         ++lookups.radiance.fallbacks;
         return std::nullopt;
     }
@@ -132,7 +139,7 @@ struct IndirectShader {
         case CacheKind::Irradiance: ++lookups.samplesIrradiance; return diffuseTerm(sp, rng, rays, tile, pixel);
         case CacheKind::Radiance: {
             ++lookups.samplesRadiance;
-            const std::optional<Color3f> v = interpolated(tile, pixel, sp, [&] { return radianceTerm(sp, lookups); });
+            const std::optional<Color3f> v = interpolated(tile, pixel, sp, [&] { return radianceTerm(sp, lookups); }, sp.material->textured != nullptr);
             return v ? *v : sampledIndirect(c, sp, SampledPart::Full, rng, rays);
         }
         case CacheKind::Sampled:

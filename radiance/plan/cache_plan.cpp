@@ -1,6 +1,8 @@
 #include "radiance/plan/cache_plan.h"
 
 #include "brdf/brdf_sh_table.h"
+#include "brdf/ggx.h"
+#include "brdf/roughness_sh_table.h"
 
 #include <set>
 
@@ -20,7 +22,14 @@ std::vector<double> worstBandLimitErrors(const Bsdf &bsdf, int maxOrder, double 
     return worst;
 }
 
-// The cache plan of docs/algorithms.md §2.6: policies fixed and lowest.
+bool texturedRadianceCacheable(const Material &m) {
+    // The planning BSDF holds the sharpest lobe the textures give (docs/algorithms.md §7.8).
+    const auto *g = dynamic_cast<const GGX *>(m.bsdf.get());
+    return g && double(g->alpha()) >= RoughnessShOptions().alphaMin;
+}
+
+// The cache plan of docs/algorithms.md §2.6: policies fixed and lowest. A textured material's band-limit error is
+// its planning BSDF's: its brightest colours with its sharpest lobe.
 std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &settings) {
     std::set<int> used;
     for (const Object &o : scene.objects)
@@ -38,10 +47,11 @@ std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &
             mp.order = settings.maxOrder;
             mp.bandLimitError = err.back();
             const bool fixed = settings.policy == ShOrderPolicy::Fixed;
-            // A textured glossy material's lobe changes over its surface, and one BRDF table holds one lobe: its glossy
-            // term is sampled (docs/algorithms.md §7.8), its diffuse term cached with the albedo of each texel.
-            if (fixed && !mat.textured) mp.kind = CacheKind::Radiance;
-            for (int n = 1; n <= settings.maxOrder && !fixed && !mat.textured; ++n)
+            // A textured material's lobe changes over its surface: radiance records serve it only through the table
+            // over GGX roughness, within its range (docs/algorithms.md §2.3.1, §7.8); else its glossy term is sampled.
+            const bool cacheable = !mat.textured || texturedRadianceCacheable(mat);
+            if (fixed && cacheable) mp.kind = CacheKind::Radiance;
+            for (int n = 1; n <= settings.maxOrder && !fixed && cacheable; ++n)
                 if (err[size_t(n - 1)] <= settings.tolerance) { // the lowest order that is good enough
                     mp.kind = CacheKind::Radiance;
                     mp.order = n;

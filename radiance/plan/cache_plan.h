@@ -53,6 +53,10 @@ std::vector<double> worstBandLimitErrors(const Bsdf &bsdf, int maxOrder, double 
 /// The plan for every non-emitter material an object uses, in material order.
 std::vector<MaterialPlan> planMaterials(const Scene &scene, const PlanSettings &settings);
 
+/// True when radiance records can serve a textured material: a GGX whose sharpest lobe lies within the
+/// roughness table's range (brdf/roughness_sh_table.h; docs/algorithms.md §7.8).
+bool texturedRadianceCacheable(const Material &m);
+
 /// The order of the radiance records: the highest order among the materials that use them (0: none do).
 int radianceRecordOrder(const std::vector<MaterialPlan> &plan);
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "brdf/brdf_sh_table.h"
+#include "brdf/roughness_sh_table.h"
 #include "radiance/plan/cache_plan.h"
 #include "radiance/irradiance/irradiance_gather.h"
 #include "radiance/glossy/sh_gradient.h"
@@ -15,7 +16,9 @@ namespace trc {
 
 struct ShadingPlan {
     std::vector<CacheKind> kind;        ///< per Scene::materials index
-    std::vector<BrdfShTable> tables;    ///< per material index; order 0 unless kind is Radiance
+    std::vector<BrdfShTable> tables;    ///< per material index; order 0 unless kind is Radiance (and the material uniform)
+    std::vector<int> order;             ///< per material index: the SH order of its radiance lookups; 0 unless Radiance
+    RoughnessShTable roughness;         ///< textured radiance materials' lobes over GGX roughness (order 0: none)
     int radianceOrder = 0;              ///< of the radiance records (0: the job has none)
     ShBorderTable borders;              ///< of the radiance records' strata
     bool any(CacheKind k) const;

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -26,6 +27,11 @@ struct TempDir {
 inline std::string writeFile(const std::string &path, const std::string &text) {
     std::ofstream(path, std::ios::binary) << text;
     return path;
+}
+
+inline std::string readFile(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 inline std::string sourcePath(const std::string &rel) { return std::string(TRC_SOURCE_DIR) + "/" + rel; }

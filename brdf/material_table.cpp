@@ -44,7 +44,7 @@ Material makeMaterial(const TexturedLobes &lobes) {
 }
 
 Material readDiffuse(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "albedo", "cutout"}); // the cut-out is read by the scene loader
+    m.expectObject({"type", "albedo", "cutout", "normal_map"}); // read by the scene loader
     TexturedLobes lobes;
     lobes.model = LobeModel::Diffuse;
     lobes.diffuse = readParameter(m, "albedo", Color3f::Constant(0.5f), true, textures);
@@ -52,7 +52,7 @@ Material readDiffuse(const JsonReader &m, TextureLibrary &textures) {
 }
 
 Material readPhong(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "diffuse", "specular", "exponent", "cutout"}); // the cut-out is read by the scene loader
+    m.expectObject({"type", "diffuse", "specular", "exponent", "cutout", "normal_map"}); // read by the scene loader
     TexturedLobes lobes;
     lobes.model = LobeModel::Phong;
     lobes.diffuse = readParameter(m, "diffuse", Color3f::Constant(0.5f), true, textures);
@@ -62,7 +62,7 @@ Material readPhong(const JsonReader &m, TextureLibrary &textures) {
 }
 
 Material readGGX(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "diffuse", "specular", "alpha", "cutout"}); // the cut-out is read by the scene loader
+    m.expectObject({"type", "diffuse", "specular", "alpha", "cutout", "normal_map"}); // read by the scene loader
     TexturedLobes lobes;
     lobes.model = LobeModel::GGX;
     lobes.diffuse = readParameter(m, "diffuse", Color3f::Zero(), true, textures);
@@ -72,7 +72,7 @@ Material readGGX(const JsonReader &m, TextureLibrary &textures) {
 }
 
 Material readEmitter(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "radiance", "cutout"}); // the cut-out is read by the scene loader
+    m.expectObject({"type", "radiance", "cutout", "normal_map"}); // read by the scene loader
     m.at("radiance"); // required
     const SurfaceParameter p = readParameter(m, "radiance", Color3f::Zero(), true, textures);
     Material out;

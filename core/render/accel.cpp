@@ -248,6 +248,12 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     hit.ng = (pl.rotation * (p1 - p0).cross(p2 - p0)).normalized();
     hit.ns = hit.ng;
     hit.uv = m.uvs.empty() ? Point2f(Point2f::Zero()) : Point2f(w * m.uvs[tri[0]] + u * m.uvs[tri[1]] + v * m.uvs[tri[2]]);
+    if (!m.uvs.empty() && scene_.materials[size_t(m.triangleMaterial[hit.prim])].normalMap) {
+        // dp/du of the triangle: solve [e1 e2] = [dpdu dpdv] [d1 d2] (docs/algorithms.md §7.8).
+        const Point2f d1 = m.uvs[tri[1]] - m.uvs[tri[0]], d2 = m.uvs[tri[2]] - m.uvs[tri[0]];
+        const float det = d1.x() * d2.y() - d1.y() * d2.x();
+        if (std::abs(det) > 1e-12f) hit.dpdu = pl.linear * (((p1 - p0) * d2.y() - (p2 - p0) * d1.y()) / det);
+    }
     if (!m.normals.empty()) {
         const Vector3f n = w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]];
         const float len = n.norm();

@@ -20,6 +20,7 @@ struct Hit {
     Normal3f ng = Normal3f::UnitZ(); ///< unit geometric normal (triangle winding / sphere outward)
     Normal3f ns = Normal3f::UnitZ(); ///< unit shading normal (interpolated vertex normals, else ng)
     uint32_t object = 0, prim = 0;
+    Vector3f dpdu = Vector3f::Zero(); ///< world tangent along u on a normal-mapped triangle (zero elsewhere)
     Point2f uv = Point2f::Zero();    ///< texture coordinates (interpolated per vertex; a sphere's by its angles; else 0)
 };
 

@@ -11,7 +11,9 @@ ShadingPoint makeShadingPoint(const Scene &scene, const Hit &hit, const Vector3f
     sp.bsdf.bind(sp.material->bsdf.get(), sp.material->textured.get(), hit.uv);
     const bool flip = hit.ng.dot(wo) < 0.0f;
     sp.ng = flip ? Normal3f(-hit.ng) : hit.ng;
-    sp.frame = Frame(flip ? Normal3f(-hit.ns) : hit.ns);
+    // A normal map perturbs the front side's shading normal; the back side sees it mirrored.
+    const Normal3f ns = sp.material->normalMap && !hit.dpdu.isZero() ? sp.material->normalMap->apply(hit.uv, hit.ns, hit.dpdu) : hit.ns;
+    sp.frame = Frame(flip ? Normal3f(-ns) : ns);
     sp.woLocal = sp.frame.toLocal(wo);
     return sp;
 }

@@ -746,6 +746,18 @@ struct Loader {
         return c;
     }
 
+    /// glTF's normalTexture (linear) with its scale; tangents come from the texture coordinates (docs/algorithms.md §7.8).
+    NormalMap normalMapOf(int gi) {
+        const tinygltf::NormalTextureInfo &info = m.materials[size_t(gi)].normalTexture;
+        const std::string at = idx("/materials", size_t(gi)) + "/normalTexture";
+        checkTextureInfo(info.texCoord, info.extensions, at);
+        NormalMap n;
+        n.texture = texture(info.index, TextureEncoding::Linear, at, n.sampler);
+        n.scale = float(info.scale);
+        if (!std::isfinite(n.scale)) fail(at + "/scale", "expected a finite number");
+        return n;
+    }
+
     Material makeMaterial(int gi) {
         // glTF's default material: base colour 1, metallic 1, roughness 1, no emission.
         std::vector<double> base = {1, 1, 1, 1}, emissive = {0, 0, 0};
@@ -776,12 +788,6 @@ struct Loader {
                 if (!(strength >= 0.0 && std::isfinite(strength)))
                     fail(at + "/extensions/KHR_materials_emissive_strength/emissiveStrength", "expected a finite number >= 0");
             }
-            std::string slots;
-            auto slot = [&](int texture, const char *key) {
-                if (texture >= 0) slots += (slots.empty() ? "" : ", ") + std::string(key);
-            };
-            slot(g.normalTexture.index, "normalTexture");
-            if (!slots.empty()) out.warnings.push_back(fail.file + ": " + at + ": textures are not modelled yet; ignored: " + slots);
             // Ambient occlusion is what trc's light transport computes; a baked occlusion map would count it twice.
             if (g.occlusionTexture.index >= 0) out.warnings.push_back(fail.file + ": " + at + "/occlusionTexture: ignored (trc traces occlusion)");
         }
@@ -808,6 +814,7 @@ struct Loader {
         if (reader == factory.readers.end()) fail(at, "the material table has no '" + type + "' material");
         Material mat = reader->second(JsonReader(j, fail.file, at), textures);
         if (gi >= 0) mat.cutout = cutoutOf(gi, base[3]);
+        if (gi >= 0 && m.materials[size_t(gi)].normalTexture.index >= 0 && !mat.isEmitter()) mat.normalMap = normalMapOf(gi);
         mat.name = name;
         mat.type = type;
         return mat;

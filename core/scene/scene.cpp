@@ -38,6 +38,18 @@ nlohmann::json lightToJson(const PointLight &light, const Similarity &at) {
     return j;
 }
 
+Normal3f NormalMap::apply(const Point2f &uv, const Normal3f &n, const Vector3f &dpdu) const {
+    const Vector3f t = dpdu - n * n.dot(dpdu);
+    const float len = t.norm();
+    if (!(len > 1e-12f) || !std::isfinite(len)) return n;
+    const Vector3f T = t / len, B = n.cross(T);
+    const Texel c = texture->sample(uv, sampler);
+    // glTF 2.0 normalTexture: n' = normalize(T x + B y + N z), (x, y, z) = (2 c - 1)(scale, scale, 1) (docs/algorithms.md §7.8).
+    const Vector3f m = T * ((2.0f * c[0] - 1.0f) * scale) + B * ((2.0f * c[1] - 1.0f) * scale) + n * (2.0f * c[2] - 1.0f);
+    const float ml = m.norm();
+    return ml > 1e-6f && std::isfinite(ml) ? Normal3f(m / ml) : n;
+}
+
 namespace {
 
 // ---- Keyframes
@@ -105,6 +117,19 @@ void readCamera(const JsonReader &cam, Scene &scene) {
         scene.camera.keys.push_back(key);
     }
     sortAndCheckKeys(scene.camera.keys, keys);
+}
+
+/// A material's "normal_map": a texture entry (linear) with "scale" (docs/scene-format.md).
+NormalMap readNormalMap(const JsonReader &v, TextureLibrary &textures) {
+    v.expectObject({"texture", "scale", "wrap", "filter"});
+    nlohmann::json entry = v.json(); // its "scale" is the map's, any number (glTF's), not a texture's factor
+    entry.erase("scale");
+    const TextureEntry e = readTextureEntry(JsonReader(entry, v.file(), v.path()), false, textures);
+    NormalMap out;
+    out.texture = e.texture;
+    out.sampler = e.sampler;
+    out.scale = v.number("scale", 1.0f);
+    return out;
 }
 
 /// A material's "cutout": a coverage number, or a texture entry (its alpha channel) with "cutoff" (docs/scene-format.md).
@@ -328,6 +353,7 @@ Scene parseScene(const std::string &jsonText, const std::string &path, const Mat
             if (reader == materials.readers.end()) m.at("type").fail("unknown material type '" + type + "' (known: " + materials.knownTypes() + ")");
             Material mat = reader->second(m, ctx.textures);
             if (auto c = m.find("cutout")) mat.cutout = readCutout(*c, ctx.textures);
+            if (auto n = m.find("normal_map")) mat.normalMap = readNormalMap(*n, ctx.textures);
             mat.name = it.key();
             mat.type = type;
             ctx.materialIndex[mat.name] = int(scene.materials.size());

@@ -26,6 +26,16 @@ struct Cutout {
     bool removes(const Point2f &uv) const { return factor * (texture ? texture->sample(uv, sampler)[3] : 1.0f) < cutoff; }
 };
 
+/// A tangent-space normal map (glTF's normalTexture): the texel's (x, y, z) = (2 t - 1)(scale, scale, 1) in the
+/// frame of the surface's u tangent T, B = N x T and its normal N (docs/algorithms.md §7.8).
+struct NormalMap {
+    std::shared_ptr<const Texture> texture;
+    TextureSampler sampler;
+    float scale = 1.0f;
+    /// The mapped unit normal at uv for unit normal n and world tangent dpdu (not parallel to n), else n.
+    Normal3f apply(const Point2f &uv, const Normal3f &n, const Vector3f &dpdu) const;
+};
+
 struct Material {
     std::string name;
     std::string type;                    ///< "diffuse", "phong", "ggx" or "emitter"
@@ -37,6 +47,7 @@ struct Material {
     std::shared_ptr<const Texture> emission; ///< an emitter's texture (linear RGB); null: `radiance` everywhere
     TextureSampler emissionSampler;
     std::optional<Cutout> cutout;           ///< where the surface is absent; none: it is everywhere
+    std::optional<NormalMap> normalMap;     ///< perturbs the shading normal of a mesh with texture coordinates
     bool isEmitter() const { return bsdf == nullptr; }
     /// The radiance emitted at texture coordinates uv: `radiance` times the emission texel (docs/algorithms.md §7.8).
     Color3f radianceAt(const Point2f &uv) const {

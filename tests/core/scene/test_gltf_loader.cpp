@@ -242,7 +242,7 @@ TEST_CASE("glTF: metallic-roughness becomes ggx with diffuse, specular and alpha
     g.j["materials"] = {
         {{"name", "paint"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.6, 0.4, 1}}, {"metallicFactor", 0.25}, {"roughnessFactor", 0.5}}}},
         {{"name", "lamp"}, {"emissiveFactor", {1, 0.5, 0.25}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}},
-        {{"name", "mirror"}, {"pbrMetallicRoughness", {{"roughnessFactor", 0}}}, {"normalTexture", {{"index", 0}}}}};
+        {{"name", "mirror"}, {"pbrMetallicRoughness", {{"roughnessFactor", 0}}}}};
     const int tri = g.vec3({0, 0, 0, 1, 0, 0, 1, 1, 0});
     for (int m = 0; m < 3; ++m) g.node({{"name", "m" + std::to_string(m)}, {"mesh", g.mesh(tri, -1, -1, m)}});
     const Scene s = load(dir, g);
@@ -278,10 +278,6 @@ TEST_CASE("glTF: metallic-roughness becomes ggx with diffuse, specular and alpha
     REQUIRE(m2);
     CHECK(m2->alpha() == Approx(1e-3f));
     CHECK(m2->diffuseReflectance().isZero());
-    size_t textureWarnings = 0;
-    for (const std::string &w : s.warnings)
-        if (contains(w, "/materials/2") && contains(w, "normalTexture")) ++textureWarnings;
-    CHECK(textureWarnings == 1);
 
     // The quad has no material: glTF's default, base colour 1, metallic 1, roughness 1 -> diffuse 0, specular 1, alpha 1.
     const Material &def = materialOf("quad");

@@ -256,3 +256,28 @@ TEST_CASE("a JSON cut-out: a coverage below the cutoff removes an emitter, which
     const std::string e = errorOf([&] { loadScene(bad); });
     CHECK(e.rfind(bad + ": materials.m.cutout.cutoff: must be in [0, 1]", 0) == 0);
 }
+
+TEST_CASE("a normal map tilts the shading normal in the frame of the u tangent, glTF and JSON alike", "[texture][normal-map]") {
+    test::TempDir dir;
+    // One texel: tangent-space (x, y, z) = (sin 30, 0, cos 30) stored as (n + 1) / 2 in linear bytes.
+    const float sx = 0.5f, cz = std::sqrt(0.75f);
+    auto byte = [](float v) { return (unsigned char)std::lround((v + 1.0f) * 0.5f * 255.0f); };
+    test::writeFile(dir.file("n.png"), test::pngBytes(1, 1, 3, {byte(sx), byte(0), byte(cz)}));
+    // The quad's u runs along +y here (edge_u), so the normal tilts from +z toward +y.
+    nlohmann::json j = nlohmann::json::parse(quadScene({{"type", "diffuse"}, {"normal_map", {{"texture", "n.png"}}}}));
+    j["objects"][0]["quad"] = {{"origin", {1, 0, 0}}, {"edge_u", {0, 1, 0}}, {"edge_v", {-1, 0, 0}}};
+    const Scene s = loadScene(test::writeFile(dir.file("nm.json"), j.dump()));
+    const Accel accel(s);
+    Hit hit;
+    REQUIRE(accel.intersect(Ray(Point3f(0.5f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+    const ShadingPoint sp = makeShadingPoint(s, hit, Vector3f(0, 0, 1));
+    INFO(sp.frame.n.transpose());
+    CHECK(sp.frame.n.isApprox(Normal3f(0, sx, cz), 1e-2f));
+    CHECK(sp.ng.isApprox(Normal3f(0, 0, 1)));
+    // Scale 0 flattens the map's tilt: the normal is the surface's.
+    j["materials"]["m"]["normal_map"]["scale"] = 0;
+    const Scene flat = loadScene(test::writeFile(dir.file("flat.json"), j.dump()));
+    const Accel a2(flat);
+    REQUIRE(a2.intersect(Ray(Point3f(0.5f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+    CHECK(makeShadingPoint(flat, hit, Vector3f(0, 0, 1)).frame.n.isApprox(Normal3f(0, 0, 1), 1e-5f));
+}

@@ -6,6 +6,8 @@
 #include "brdf/textured_material.h"
 #include "core/util/json_reader.h"
 
+#include <cctype>
+
 namespace trc {
 
 namespace {
@@ -13,6 +15,14 @@ namespace {
 std::string directoryOf(const std::string &file) {
     const size_t slash = file.find_last_of('/');
     return slash == std::string::npos ? std::string() : file.substr(0, slash + 1);
+}
+
+/// Whether a texture file's name ends in ".exr" (any case): OpenEXR, whose values are linear (core/image/texture.h loadTexture).
+bool isExrName(const std::string &n) {
+    if (n.size() < 4) return false;
+    std::string ext = n.substr(n.size() - 4);
+    for (char &c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".exr";
 }
 
 /// The enumerated setting `key` of a texture entry, `def` when absent.
@@ -47,6 +57,8 @@ SurfaceParameter readParameter(const JsonReader &m, const char *key, const Color
     p.sampler.filter = readSetting(*v, "filter", textureFilterNames(), TextureFilter::Bilinear);
     const JsonReader name = v->at("texture");
     const std::string n = name.string();
+    if (auto e = v->find("encoding"); e && encoding == TextureEncoding::Srgb && isExrName(n))
+        e->fail("an OpenEXR texture holds linear values: \"srgb\" does not apply (give \"linear\" or leave \"encoding\" out)");
     try {
         p.texture = textures.get(n.empty() || n[0] == '/' || n[0] == '#' ? n : directoryOf(name.file()) + n, encoding);
     } catch (const InputError &e) {

@@ -6,6 +6,11 @@
 // STB_IMAGE_IMPLEMENTATION is defined nowhere in trc, and tinygltf compiles without stb (TINYGLTF_NO_STB_IMAGE).
 #include <stb_image.h>
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -125,6 +130,12 @@ std::vector<Texel> texelsOf(const T *data, size_t count, int channels, int maxVa
     return texels;
 }
 
+/// "PNG" or "JPEG" by the bytes' signature, else null.
+const char *pngOrJpeg(const unsigned char *bytes, size_t size) {
+    static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}, kJpeg[3] = {0xff, 0xd8, 0xff};
+    return size >= 8 && std::equal(kPng, kPng + 8, bytes) ? "PNG" : size >= 3 && std::equal(kJpeg, kJpeg + 3, bytes) ? "JPEG" : nullptr;
+}
+
 /// stb's reason for its last failure, or a placeholder where it gives none.
 std::string stbReason() {
     const char *r = stbi_failure_reason();
@@ -136,8 +147,7 @@ std::string stbReason() {
 Texture decodeTexture(const unsigned char *bytes, size_t size, TextureEncoding encoding, const std::string &name) {
     if (!bytes || size == 0) throw InputError(name + ": empty image (no bytes)");
     if (size > size_t(INT_MAX)) throw InputError(name + ": image of " + std::to_string(size) + " bytes is larger than trc reads");
-    static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}, kJpeg[3] = {0xff, 0xd8, 0xff};
-    const char *kind = size >= 8 && std::equal(kPng, kPng + 8, bytes) ? "PNG" : size >= 3 && std::equal(kJpeg, kJpeg + 3, bytes) ? "JPEG" : nullptr;
+    const char *kind = pngOrJpeg(bytes, size);
     if (!kind) throw InputError(name + ": not a PNG or JPEG image");
     const int len = int(size);
     int w = 0, h = 0, n = 0;
@@ -168,6 +178,53 @@ Texture decodeTexture(const unsigned char *bytes, size_t size, TextureEncoding e
     }
 }
 
+namespace {
+
+/// The texels of an OpenEXR file: its R, G, B (or Y) and A channels as float, missing colour channels 0, alpha 1;
+/// refused before it is read when larger than kMaxTextureTexels, and after when a value is not finite or < 0.
+Texture readExrTexture(const std::string &path) {
+    std::vector<Texel> texels;
+    int w = 0, h = 0;
+    bool grey = false;
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i dw = file.header().dataWindow();
+        w = dw.max.x - dw.min.x + 1;
+        h = dw.max.y - dw.min.y + 1;
+        if (w <= 0 || h <= 0 || int64_t(w) * h > kMaxTextureTexels)
+            throw InputError(path + ": OpenEXR image of " + std::to_string(w) + "x" + std::to_string(h) +
+                             " texels is larger than trc takes (16384x16384 texels at most)");
+        const Imf::ChannelList &channels = file.header().channels();
+        grey = !channels.findChannel("R") && !channels.findChannel("G") && !channels.findChannel("B") && channels.findChannel("Y");
+        texels.assign(size_t(w) * size_t(h), Texel(0.0f, 0.0f, 0.0f, 1.0f));
+        Imf::FrameBuffer fb;
+        const size_t xStride = sizeof(Texel), yStride = xStride * size_t(w);
+        char *base = reinterpret_cast<char *>(texels.data()) - (int64_t(dw.min.x) * int64_t(xStride) + int64_t(dw.min.y) * int64_t(yStride));
+        const char *names[4] = {grey ? "Y" : "R", "G", "B", "A"};
+        for (int c = 0; c < 4; ++c)
+            if (!(grey && (c == 1 || c == 2)))
+                fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride, 1, 1, c == 3 ? 1.0 : 0.0));
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+    } catch (const InputError &) {
+        throw;
+    } catch (const std::bad_alloc &) {
+        throw ResourceError(path + ": not enough memory for a texture of " + std::to_string(w) + "x" + std::to_string(h) + " texels");
+    } catch (const std::exception &e) {
+        throw InputError(path + ": cannot read OpenEXR image (" + e.what() + ")");
+    }
+    for (size_t i = 0; i < texels.size(); ++i) {
+        Texel &t = texels[i];
+        if (grey) t[1] = t[2] = t[0];
+        if (!(t.isFinite().all() && (t >= 0.0f).all()))
+            throw InputError(path + ": texel (" + std::to_string(i % size_t(w)) + ", " + std::to_string(i / size_t(w)) +
+                             ") is negative or not finite (trc's textures hold values >= 0)");
+    }
+    return Texture(w, h, std::move(texels));
+}
+
+} // namespace
+
 Texture loadTexture(const std::string &path, TextureEncoding encoding) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot open image file (missing or not a file)");
@@ -175,7 +232,11 @@ Texture loadTexture(const std::string &path, TextureEncoding encoding) {
     if (!in) throw InputError(path + ": cannot open image file");
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) throw InputError(path + ": cannot read image file");
-    return decodeTexture(reinterpret_cast<const unsigned char *>(bytes.data()), bytes.size(), encoding, path);
+    static const char kExr[4] = {0x76, 0x2f, 0x31, 0x01}; // OpenEXR's magic number, 20000630 little-endian
+    if (bytes.size() >= 4 && std::equal(kExr, kExr + 4, bytes.data())) return readExrTexture(path); // linear floats: encoding does not apply
+    const auto *data = reinterpret_cast<const unsigned char *>(bytes.data());
+    if (!bytes.empty() && !pngOrJpeg(data, bytes.size())) throw InputError(path + ": not a PNG, JPEG or OpenEXR image");
+    return decodeTexture(data, bytes.size(), encoding, path);
 }
 
 } // namespace trc

@@ -69,7 +69,9 @@ float srgbToLinear(float v);
 /// (ResourceError where the texels do not fit in memory).
 Texture decodeTexture(const unsigned char *bytes, size_t size, TextureEncoding encoding, const std::string &name);
 
-/// Reads and decodes an image file; InputError naming the file when it is missing or not an image.
+/// Reads and decodes an image file: PNG or JPEG as decodeTexture, or OpenEXR (by its signature), whose float R, G, B
+/// (or Y) and A channels are the texels as they are (`encoding` does not apply; missing colour channels read 0,
+/// alpha 1; a negative or non-finite value is refused). InputError naming the file when it is missing or not an image.
 Texture loadTexture(const std::string &path, TextureEncoding encoding);
 
 } // namespace trc

@@ -454,8 +454,41 @@ TEST_CASE("loadTexture reads a PNG file as decodeTexture does and names a missin
     const std::string missing = dir.file("missing.png");
     CHECK_THAT(inputErrorOf([&] { loadTexture(missing, TextureEncoding::Srgb); }, missing), Contains("cannot open"));
     const std::string notImage = test::writeFile(dir.file("notes.png"), "not an image\n");
-    CHECK_THAT(inputErrorOf([&] { loadTexture(notImage, TextureEncoding::Srgb); }, notImage), Contains("not a PNG or JPEG"));
+    CHECK_THAT(inputErrorOf([&] { loadTexture(notImage, TextureEncoding::Srgb); }, notImage), Contains("not a PNG, JPEG or OpenEXR image"));
     const std::string empty = test::writeFile(dir.file("empty.png"), "");
     CHECK_THAT(inputErrorOf([&] { loadTexture(empty, TextureEncoding::Srgb); }, empty), Contains("empty"));
     inputErrorOf([&] { loadTexture(dir.path.string(), TextureEncoding::Srgb); }, dir.path.string()); // a folder
+}
+
+TEST_CASE("loadTexture reads an OpenEXR file's float texels as they are, in either encoding, and refuses bad ones in one line", "[texture][exr]") {
+    test::TempDir dir;
+    // Values an 8-bit image cannot hold (above 1, between byte steps), rows top first.
+    Image rgb(3, 2);
+    const float values[6][3] = {{0.1f, 2.5f, 0.0f}, {1e-6f, 0.3333333f, 7.0f}, {0.5f, 0.25f, 0.125f},
+                                {3.0f, 0.0f, 1.0f}, {0.7f, 0.8f, 0.9f}, {0.01f, 0.02f, 0.03f}};
+    for (int i = 0; i < 6; ++i) rgb.at(i % 3, i / 3) = Color3f(values[i][0], values[i][1], values[i][2]);
+    const std::string path = dir.file("t.exr");
+    writeExr(rgb, path);
+    for (TextureEncoding e : {TextureEncoding::Srgb, TextureEncoding::Linear}) {
+        const Texture t = loadTexture(path, e);
+        REQUIRE(t.width() == 3);
+        REQUIRE(t.height() == 2);
+        for (int i = 0; i < 6; ++i) CHECK(same(t.texel(i % 3, i / 3), Texel(values[i][0], values[i][1], values[i][2], 1.0f)));
+    }
+    // A grey (Y) file reads as r = g = b.
+    const std::string grey = dir.file("y.exr");
+    writeExr({{{"Y", "", ""}, &rgb}}, grey);
+    const Texture y = loadTexture(grey, TextureEncoding::Linear);
+    INFO(y.texel(1, 1).transpose());
+    CHECK(same(y.texel(1, 1), Texel(0.7f, 0.7f, 0.7f, 1.0f)));
+    // Negative and non-finite texels are refused, naming the file and the texel; so is a file that is only EXR's signature.
+    rgb.at(2, 1) = Color3f(0.1f, -0.5f, 0.0f);
+    const std::string negative = dir.file("negative.exr");
+    writeExr(rgb, negative);
+    CHECK_THAT(inputErrorOf([&] { loadTexture(negative, TextureEncoding::Linear); }, negative), Contains("texel (2, 1) is negative or not finite"));
+    rgb.at(2, 1) = Color3f(0.1f, std::numeric_limits<float>::quiet_NaN(), 0.0f);
+    writeExr(rgb, negative);
+    CHECK_THAT(inputErrorOf([&] { loadTexture(negative, TextureEncoding::Linear); }, negative), Contains("texel (2, 1)"));
+    const std::string corrupt = test::writeFile(dir.file("corrupt.exr"), std::string("\x76\x2f\x31\x01", 4) + "garbage");
+    CHECK_THAT(inputErrorOf([&] { loadTexture(corrupt, TextureEncoding::Linear); }, corrupt), Contains("cannot read OpenEXR image"));
 }

@@ -3,6 +3,7 @@
 // into trc's diffuse, specular and alpha; bad texture input is one line naming the file and the key.
 #include "brdf/ggx.h"
 #include "brdf/material_table.h"
+#include "core/image/image.h"
 #include "core/render/accel.h"
 #include "core/render/shading.h"
 #include "core/util/error.h"
@@ -101,6 +102,24 @@ TEST_CASE("texture bad input: a missing file, an unknown wrap mode, a texture th
     const std::string junk = test::writeFile(dir.file("c.json"), quadScene({{"type", "ggx"}, {"alpha", {{"texture", "junk.png"}}}}));
     e = errorOf([&] { loadScene(junk); });
     CHECK(e.rfind(junk + ": materials.m.alpha.texture: ", 0) == 0);
+    CHECK(e.find('\n') == std::string::npos);
+}
+
+TEST_CASE("an OpenEXR texture entry reads its floats as they are, and an explicit sRGB encoding of one is refused", "[texture][scene][exr]") {
+    test::TempDir dir;
+    Image img(2, 1);
+    img.at(0, 0) = Color3f(0.2f, 1.5f, 0.05f);
+    img.at(1, 0) = Color3f(0.9f, 0.4f, 0.3f);
+    writeExr(img, dir.file("albedo.exr"));
+    // A colour parameter's default encoding (sRGB) does not apply to EXR's linear values.
+    const Scene s = loadScene(test::writeFile(dir.file("a.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "albedo.exr"}, {"filter", "nearest"}}}})));
+    PointBsdf h;
+    CHECK((bsdfAt(s, Point2f(0.25f, 0.5f), h)->diffuseReflectance() == img.at(0, 0)).all());
+    CHECK((bsdfAt(s, Point2f(0.75f, 0.5f), h)->diffuseReflectance() == img.at(1, 0)).all());
+    const std::string srgbExr = test::writeFile(dir.file("b.json"), quadScene({{"type", "diffuse"}, {"albedo", {{"texture", "albedo.exr"}, {"encoding", "srgb"}}}}));
+    const std::string e = errorOf([&] { loadScene(srgbExr); });
+    INFO(e);
+    CHECK(e.rfind(srgbExr + ": materials.m.albedo.encoding: an OpenEXR texture holds linear values", 0) == 0);
     CHECK(e.find('\n') == std::string::npos);
 }
 

@@ -4,7 +4,10 @@
 // tools/validate_reference.py hands the result to tools/mitsuba_scene.py, which reads
 // trc JSON scenes only. Materials are written back from their BSDFs' parameters
 // (brdf/: Diffuse::albedo, DiffuseSpecularBsdf's diffuse and specular, GGX::alpha,
-// Phong::exponent), so MTL and glTF materials come out as trc's own types.
+// Phong::exponent), so MTL and glTF materials come out as trc's own types. A textured material's
+// parameters (brdf/textured_material.h) become texture entries naming linear float OpenEXR files written
+// beside the scene, DIR/textures/NAME.exr, with the factor as "scale" and the sampler's wrap and filter;
+// meshes with texture coordinates get `vt` lines.
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/render/render_options.h"
@@ -14,7 +17,10 @@
 #include "brdf/ggx.h"
 #include "brdf/material_table.h"
 #include "brdf/phong.h"
+#include "brdf/textured_material.h"
 
+#include "core/image/image.h"
+#include "core/scene/texture_library.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -38,8 +44,10 @@ const CommandSpec &exportSpec() {
                       "SCENE --out DIR [--frame F] [--fps F] [--camera NAME]",
                       "Writes frame F of a scene (trc JSON or glTF) as a one-frame trc JSON scene:\n"
                       "DIR/scene.json and one OBJ per object and material, DIR/meshes/NAME.obj, in world\n"
-                      "space at frame F (spheres stay spheres, with their world centre and radius); the\n"
-                      "materials by their trc parameters, the camera and point lights at F, the render\n"
+                      "space at frame F (spheres stay spheres, with their world centre and radius, or with\n"
+                      "their placement as a key where their material is textured); the materials by their\n"
+                      "trc parameters (textures as linear float EXR files, DIR/textures/NAME.exr), the\n"
+                      "camera and point lights at F, the render\n"
                       "block. `trc render DIR/scene.json --mode pt` renders the pixels of the scene's\n"
                       "frame F (up to float rounding: the geometry is placed before the BVH is built).",
                       {{"out", "DIR", "", "output directory (required)"}, {"frame", "F", "0", "the frame to export"}},
@@ -66,9 +74,58 @@ std::string unique(const std::string &base, std::set<std::string> &used, const s
     return name;
 }
 
-/// A material as a trc JSON "materials" entry, from what its BSDF holds.
-nlohmann::json materialJson(const Material &m) {
+/// The texture files an export writes: each texture once, under the name of its first use.
+struct TextureFiles {
+    struct File {
+        std::string path; ///< relative to the export's folder
+        const Texture *texture;
+    };
+    std::vector<File> files;
+    std::map<const Texture *, std::string> pathOf;
+    std::set<std::string> usedStems;
+
+    const std::string &add(const Texture *t, const std::string &stem) {
+        auto it = pathOf.find(t);
+        if (it != pathOf.end()) return it->second;
+        files.push_back({"textures/" + unique(safeStem(stem), usedStems, "_") + ".exr", t});
+        return pathOf[t] = files.back().path;
+    }
+};
+
+/// One parameter of a textured material as trc JSON: its factor (a colour, or the red channel of a scalar), or a
+/// texture entry naming the EXR file of its texels with the factor as "scale" (brdf/material_table.cpp readParameter).
+nlohmann::json parameterJson(const SurfaceParameter &p, bool colour, const std::string &stem, TextureFiles &files) {
+    const nlohmann::json factor = colour ? vec(p.factor) : nlohmann::json(p.factor[0]);
+    if (!p.texture) return factor;
+    return {{"texture", files.add(p.texture.get(), stem)},
+            {"scale", factor},
+            {"encoding", textureEncodingNames().name(TextureEncoding::Linear)},
+            {"wrap", {textureWrapNames().name(p.sampler.wrapS), textureWrapNames().name(p.sampler.wrapT)}},
+            {"filter", textureFilterNames().name(p.sampler.filter)}};
+}
+
+/// A textured material (brdf/textured_material.h) as a trc JSON "materials" entry of its model's type.
+nlohmann::json texturedJson(const TexturedLobes &l, const std::string &name, TextureFiles &files) {
+    auto param = [&](const SurfaceParameter &p, const char *key, bool colour) { return parameterJson(p, colour, name + "-" + key, files); };
+    switch (l.model) {
+    case LobeModel::Diffuse: break;
+    case LobeModel::Phong:
+        return {{"type", "phong"}, {"diffuse", param(l.diffuse, "diffuse", true)}, {"specular", param(l.specular, "specular", true)},
+                {"exponent", param(l.lobe, "exponent", false)}};
+    case LobeModel::GGX:
+        return {{"type", "ggx"}, {"diffuse", param(l.diffuse, "diffuse", true)}, {"specular", param(l.specular, "specular", true)},
+                {"alpha", param(l.lobe, "alpha", false)}};
+    }
+    return {{"type", "diffuse"}, {"albedo", param(l.diffuse, "albedo", true)}};
+}
+
+/// A material as a trc JSON "materials" entry, from what its BSDF holds (its textures join `files`).
+nlohmann::json materialJson(const Material &m, const std::string &name, TextureFiles &files) {
     if (m.isEmitter()) return {{"type", "emitter"}, {"radiance", vec(m.radiance)}};
+    if (m.textured) {
+        if (auto *t = dynamic_cast<const TexturedMaterial *>(m.textured.get())) return texturedJson(t->lobes(), name, files);
+        throw InputError("trc export: material '" + m.name + "' (type " + m.type + ") has textures with no trc JSON form to export");
+    }
     if (auto *d = dynamic_cast<const Diffuse *>(m.bsdf.get())) return {{"type", "diffuse"}, {"albedo", vec(d->albedo())}};
     if (auto *g = dynamic_cast<const GGX *>(m.bsdf.get()))
         return {{"type", "ggx"}, {"diffuse", vec(g->diffuseReflectance())}, {"specular", vec(g->specularReflectance())}, {"alpha", g->alpha()}};
@@ -98,9 +155,9 @@ std::string objText(const TriangleMesh &mesh, int material, const Similarity &wo
             }
         }
     }
-    const bool normals = !mesh.normals.empty();
+    const bool normals = !mesh.normals.empty(), uvs = !mesh.uvs.empty();
     std::string out = "# " + comment + "\n";
-    out.reserve(used.size() * (normals ? 80 : 40) + mesh.triangles.size() * 30);
+    out.reserve(used.size() * (40 + (normals ? 40 : 0) + (uvs ? 30 : 0)) + mesh.triangles.size() * 40);
     for (int v : used) {
         const Point3f p = world.point(mesh.positions[size_t(v)]);
         appendf(out, "%s %.9g %.9g %.9g\n", p.x(), p.y(), p.z(), "v");
@@ -111,13 +168,23 @@ std::string objText(const TriangleMesh &mesh, int material, const Similarity &wo
             const Vector3f n = world.rotation * mesh.normals[size_t(v)];
             appendf(out, "%s %.9g %.9g %.9g\n", n.x(), n.y(), n.z(), "vn");
         }
-    char buf[96];
+    if (uvs)
+        for (int v : used) {
+            // OBJ's v grows upward, trc's downward (docs/algorithms.md §7.8): the OBJ loader reads 1 - v back.
+            const Point2f uv = mesh.uvs[size_t(v)];
+            char buf[64];
+            const int n = std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", double(uv.x()), double(1.0f - uv.y()));
+            out.append(buf, size_t(n));
+        }
+    // Every vertex has its position, texture coordinate and normal at the same index: v, v/vt, v//vn or v/vt/vn.
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
         if (mesh.triangleMaterial[t] != material) continue;
-        const int a = remap[size_t(mesh.triangles[t][0])], b = remap[size_t(mesh.triangles[t][1])], c = remap[size_t(mesh.triangles[t][2])];
-        const int n = normals ? std::snprintf(buf, sizeof buf, "f %d//%d %d//%d %d//%d\n", a, a, b, b, c, c)
-                              : std::snprintf(buf, sizeof buf, "f %d %d %d\n", a, b, c);
-        out.append(buf, size_t(n));
+        out += 'f';
+        for (int k = 0; k < 3; ++k) {
+            const std::string a = std::to_string(remap[size_t(mesh.triangles[t][k])]);
+            out += ' ' + a + (uvs ? "/" + a : normals ? "/" : "") + (normals ? "/" + a : "");
+        }
+        out += '\n';
     }
     return out;
 }
@@ -138,9 +205,10 @@ int exportCommand(const std::vector<std::string> &argv) {
     nlohmann::json materials = nlohmann::json::object();
     std::vector<std::string> materialName(scene.materials.size());
     std::set<std::string> usedMaterials;
+    TextureFiles textureFiles;
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         materialName[i] = unique(scene.materials[i].name, usedMaterials, "#");
-        materials[materialName[i]] = materialJson(scene.materials[i]);
+        materials[materialName[i]] = materialJson(scene.materials[i], materialName[i], textureFiles);
     }
     struct MeshFile {
         std::string path, text;
@@ -151,9 +219,19 @@ int exportCommand(const std::vector<std::string> &argv) {
     for (const Object &o : scene.objects) {
         const Similarity world = o.track.eval(t);
         if (o.isSphere) {
-            objects.push_back({{"name", unique(o.name, usedNames, "#")},
-                               {"sphere", {{"center", vec(world.point(o.sphere.center))}, {"radius", o.sphere.radius * world.scale}}},
-                               {"material", materialName[size_t(o.material)]}});
+            nlohmann::json sphere = {{"name", unique(o.name, usedNames, "#")}, {"material", materialName[size_t(o.material)]}};
+            if (!scene.materials[size_t(o.material)].textured) {
+                sphere["sphere"] = {{"center", vec(world.point(o.sphere.center))}, {"radius", o.sphere.radius * world.scale}};
+            } else {
+                // A sphere's texture coordinates follow its model-space normal (core/render/accel.cpp, docs/algorithms.md §7.8):
+                // a textured one keeps its model centre and radius and its rotation, as one key.
+                sphere["sphere"] = {{"center", vec(o.sphere.center)}, {"radius", o.sphere.radius}};
+                nlohmann::json key = {{"frame", 0}, {"translate", vec(world.translate)}, {"scale", world.scale}};
+                const Eigen::AngleAxisf r(world.rotation);
+                if (r.angle() != 0.0f) key["rotate"] = {r.axis().x(), r.axis().y(), r.axis().z(), double(r.angle()) * 180.0 / double(kPi)};
+                sphere["keys"] = nlohmann::json::array({key});
+            }
+            objects.push_back(sphere);
             continue;
         }
         // One object per material: trc JSON objects (and tools/mitsuba_scene.py) take one material each.
@@ -185,12 +263,20 @@ int exportCommand(const std::vector<std::string> &argv) {
 
     const std::filesystem::path dir(*outArg);
     std::error_code ec;
-    std::filesystem::create_directories(dir / "meshes", ec);
-    if (ec) throw InputError("trc export: --out: cannot create " + (dir / "meshes").string() + ": " + ec.message());
+    for (const std::string sub : {"meshes", textureFiles.files.empty() ? "" : "textures"}) {
+        std::filesystem::create_directories(dir / sub, ec);
+        if (ec) throw InputError("trc export: --out: cannot create " + (dir / sub).string() + ": " + ec.message());
+    }
     for (const MeshFile &f : meshFiles) writeTextAtomically((dir / f.path).string(), f.text);
+    for (const TextureFiles::File &f : textureFiles.files) {
+        Image image(f.texture->width(), f.texture->height());
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) image.at(x, y) = f.texture->texel(x, y).head<3>();
+        writeExr(image, (dir / f.path).string());
+    }
     writeTextAtomically((dir / "scene.json").string(), out.dump(2) + "\n"); // last: a scene.json names only written meshes
     std::cout << "trc export: " << scene.path << " frame " << frame << " -> " << (dir / "scene.json").string() << " (" << objects.size() << " objects, "
-              << meshFiles.size() << " OBJ files, " << lights.size() << " point lights)\n";
+              << meshFiles.size() << " OBJ files, " << textureFiles.files.size() << " textures, " << lights.size() << " point lights)\n";
     return 0;
 }
 

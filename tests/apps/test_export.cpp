@@ -7,7 +7,14 @@
 // every channel within 1e-4 relative (+1e-6 absolute) on all but 1% of the pixels, where a path could take
 // another turn at a silhouette or a light sample's shadow ray, and the image means within 1e-4. (Measured
 // 2026-12-20: no pixel beyond it; the largest relative differences 8.4e-6 (glTF) and 7.6e-6 (JSON).)
+// A textured scene's export (EXR textures, OBJ texture coordinates, a textured sphere's placement) is checked the
+// same way and, without rendering, point by point: the same hits, texture coordinates and BSDFs along camera rays.
+#include "brdf/material_table.h"
 #include "core/image/image.h"
+#include "core/render/accel.h"
+#include "core/render/shading.h"
+#include "core/scene/camera.h"
+#include "tests/support/png_util.h"
 #include "tests/support/run_trc.h"
 #include "tests/support/test_util.h"
 
@@ -45,6 +52,7 @@ Agreement agreement(const Image &a, const Image &b) {
 }
 
 void checkRoundTrip(const std::string &scene, int frame) {
+    INFO(scene << " frame " << frame);
     test::TempDir dir;
     const std::string exported = dir.file("export"), a = dir.file("a"), b = dir.file("b");
     const std::string settings = " --mode pt --resolution 32x32 --spp 8 --noise static --seed 3 --quiet";
@@ -64,7 +72,116 @@ void checkRoundTrip(const std::string &scene, int frame) {
     CHECK(std::abs(g.meanA - g.meanB) <= 1e-4 * g.meanA);
 }
 
+/// A textured JSON scene with motion in `dir` (scene.json): a GGX floor (OBJ with texture coordinates beyond [0, 1]
+/// and normals, turning and sliding) with a bilinear sRGB diffuse texture wrapped [repeat, mirror] and a nearest
+/// clamped alpha texture; a Phong quad with textured specular and exponent; a turning sphere with a mirrored albedo.
+std::string texturedScene(const test::TempDir &dir) {
+    std::vector<unsigned char> tiles;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) tiles.insert(tiles.end(), {(unsigned char)(40 + 60 * x), (unsigned char)(30 + 70 * y), (unsigned char)((x + y) % 2 ? 220 : 20)});
+    test::writeFile(dir.file("tiles.png"), test::pngBytes(4, 4, 3, tiles));
+    test::writeFile(dir.file("rough.png"), test::pngBytes(4, 2, 1, {20, 80, 140, 250, 250, 140, 80, 20}));
+    test::writeFile(dir.file("floor.obj"), "v -1 0 1\nv 1 0 1\nv 1 0 -1\nv -1 0 -1\nvt 0 0\nvt 3 0\nvt 3 2.5\nvt 0 2.5\n"
+                                           "vn 0 1 0\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
+    const nlohmann::json j = {
+        {"frames", 5},
+        {"camera", {{"resolution", {32, 32}}, {"fov", 50}, {"keys", {{{"frame", 0}, {"eye", {0, 1.6, 2.6}}, {"target", {0, 0.2, 0}}}}}}},
+        {"materials",
+         {{"tiles", {{"type", "ggx"},
+                     {"diffuse", {{"texture", "tiles.png"}, {"scale", {0.8, 0.9, 1.0}}, {"wrap", {"repeat", "mirror"}}}},
+                     {"specular", {0.3, 0.3, 0.3}},
+                     {"alpha", {{"texture", "rough.png"}, {"scale", 0.5}, {"wrap", "clamp"}, {"filter", "nearest"}}}}},
+          {"shiny", {{"type", "phong"},
+                     {"diffuse", {0.2, 0.3, 0.2}},
+                     {"specular", {{"texture", "tiles.png"}, {"encoding", "linear"}, {"scale", 0.5}}},
+                     {"exponent", {{"texture", "rough.png"}, {"scale", 40}}}}},
+          {"ball", {{"type", "diffuse"}, {"albedo", {{"texture", "tiles.png"}, {"wrap", "mirror"}, {"filter", "nearest"}}}}},
+          {"lamp", {{"type", "emitter"}, {"radiance", {6, 6, 6}}}}}},
+        {"objects",
+         {{{"name", "floor"}, {"mesh", "floor.obj"}, {"material", "tiles"},
+           {"keys", {{{"frame", 0}}, {{"frame", 4}, {"translate", {0.2, 0, -0.1}}, {"rotate", {0, 1, 0, 40}}}}}},
+          {{"name", "wall"}, {"quad", {{"origin", {-1, 0, -1}}, {"edge_u", {2, 0, 0}}, {"edge_v", {0, 1.5, 0}}}}, {"material", "shiny"}},
+          {{"name", "ball"}, {"sphere", {{"center", {0.1, 0, 0}}, {"radius", 0.35}}}, {"material", "ball"},
+           {"keys", {{{"frame", 0}, {"translate", {-0.3, 0.4, 0.2}}}, {{"frame", 4}, {"translate", {0.3, 0.4, 0.2}}, {"rotate", {1, 1, 0, 120}}, {"scale", 1.2}}}}},
+          {{"name", "lamp"}, {"quad", {{"origin", {-0.3, 1.8, -0.3}}, {"edge_u", {0, 0, 0.6}}, {"edge_v", {0.6, 0, 0}}}}, {"material", "lamp"}}}},
+        {"lights", {{{"type", "point"}, {"position", {0.5, 1.2, 1.0}}, {"intensity", {1, 1, 1}}}}}};
+    return test::writeFile(dir.file("scene.json"), j.dump(1));
+}
+
 } // namespace
+
+TEST_CASE("trc export of a textured scene with motion renders the same pt pixels", "[cli][export][texture]") {
+    test::TempDir scenes;
+    checkRoundTrip(texturedScene(scenes), 3);
+}
+
+TEST_CASE("trc export of a textured scene gives the same hits, texture coordinates and BSDFs along camera rays", "[cli][export][texture]") {
+    test::TempDir dir;
+    const std::string scene = texturedScene(dir), out = dir.file("export");
+    const test::Run e = test::runTrc(dir, "export " + scene + " --frame 3 --out " + out);
+    INFO(e.err);
+    REQUIRE(e.status == 0);
+    // The textures are linear float EXR files beside the scene, each written once: tiles.png serves three parameters
+    // in two encodings (two textures), rough.png two in one; the sampler and the factor come along.
+    const nlohmann::json j = nlohmann::json::parse(test::slurp(out + "/scene.json"));
+    const nlohmann::json &m = j["materials"];
+    INFO(m.dump(1));
+    CHECK(m["tiles"]["diffuse"]["wrap"] == nlohmann::json({"repeat", "mirror"}));
+    CHECK(m["tiles"]["diffuse"]["scale"] == nlohmann::json({0.8f, 0.9f, 1.0f}));
+    CHECK(m["tiles"]["alpha"]["filter"] == "nearest");
+    CHECK(m["tiles"]["alpha"]["wrap"] == nlohmann::json({"clamp", "clamp"}));
+    CHECK(m["tiles"]["alpha"]["scale"] == 0.5);
+    CHECK(m["tiles"]["alpha"]["encoding"] == "linear");
+    CHECK(m["tiles"]["specular"] == nlohmann::json({0.3f, 0.3f, 0.3f}));
+    CHECK(m["ball"]["albedo"]["texture"] == m["tiles"]["diffuse"]["texture"]);
+    CHECK(m["shiny"]["exponent"]["texture"] == m["tiles"]["alpha"]["texture"]);
+    CHECK(m["shiny"]["specular"]["texture"] != m["tiles"]["diffuse"]["texture"]);
+    size_t files = 0;
+    for (const auto &f : std::filesystem::directory_iterator(out + "/textures")) files += f.path().extension() == ".exr" ? 1 : 0;
+    CHECK(files == 3);
+    CHECK(test::slurp(out + "/meshes/floor.obj").find("\nvt ") != std::string::npos);
+
+    Scene a = loadScene(scene), b = loadScene(out + "/scene.json");
+    Accel accelA(a), accelB(b);
+    accelA.setFrame(3.0f);
+    accelB.setFrame(0.0f);
+    // The floor's texture coordinates: OBJ's v written as 1 - v and read back as 1 - (1 - v), equal to float rounding.
+    const TriangleMesh &ma = a.objects[0].mesh, &mb = b.objects[0].mesh;
+    REQUIRE(mb.uvs.size() == mb.positions.size());
+    REQUIRE(ma.triangles.size() == mb.triangles.size());
+    for (size_t t = 0; t < ma.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const Point2f ua = ma.uvs[size_t(ma.triangles[t][k])], ub = mb.uvs[size_t(mb.triangles[t][k])];
+            CHECK(ua.x() == ub.x());
+            CHECK(std::abs(ua.y() - ub.y()) <= 4e-7f);
+        }
+    const Camera cam = Camera::lookAt(a.camera.eval(3.0f), a.fov, 24, 24);
+    const Vector3f wi = Vector3f(0.3f, 0.8f, 0.5f).normalized();
+    std::map<std::string, int> hits;
+    for (int py = 0; py < 24; ++py)
+        for (int px = 0; px < 24; ++px) {
+            const Ray ray = cam.generateRay(float(px) + 0.5f, float(py) + 0.5f);
+            Hit ha, hb;
+            const bool hitA = accelA.intersect(ray, ha), hitB = accelB.intersect(ray, hb);
+            REQUIRE(hitA == hitB);
+            if (!hitA) continue;
+            const std::string name = a.objects[ha.object].name;
+            INFO(name << " at pixel " << px << ", " << py << ": uv " << ha.uv.transpose() << " and " << hb.uv.transpose());
+            REQUIRE(name == b.objects[hb.object].name);
+            CHECK((ha.uv - hb.uv).cwiseAbs().maxCoeff() <= 2e-5f);
+            const ShadingPoint sa = makeShadingPoint(a, ha, -ray.d), sb = makeShadingPoint(b, hb, -ray.d);
+            if (!sa.bsdf.get()) continue; // the lamp
+            ++hits[name];
+            const Vector3f wo = sa.frame.toLocal(-ray.d), w = sa.frame.toLocal(wi);
+            const Color3f fa = sa.bsdf->eval(w, wo), fb = sb.bsdf->eval(w, wo);
+            CHECK(((fa - fb).abs() <= 2e-4f * fa.abs().max(fb.abs()) + 1e-6f).all());
+            CHECK(((sa.bsdf->diffuseReflectance() - sb.bsdf->diffuseReflectance()).abs() <= 1e-5f).all());
+        }
+    INFO("hits per object: floor " << hits["floor"] << ", wall " << hits["wall"] << ", ball " << hits["ball"]);
+    CHECK(hits["floor"] >= 20);
+    CHECK(hits["wall"] >= 20);
+    CHECK(hits["ball"] >= 20);
+}
 
 TEST_CASE("trc export of the shipped glTF scene's frame 10 renders the same pt pixels", "[cli][export]") {
     checkRoundTrip(std::string(TRC_SOURCE_DIR) + "/scenes/gltf/glossy-slide.gltf", 10);

@@ -29,10 +29,26 @@ The mapping (see tools/README.md):
   emitter  -> area emitter with a black BSDF (trc emitters reflect nothing); Mitsuba
               emits on the side of the shape normal, as trc does
   phong    -> twosided trcphong(diffuse, specular, exponent): trc's modified Phong as a
-              Python BSDF plugin (tools/mitsuba_phong.py; Mitsuba 3 has no Phong)
-  spheres  -> analytic sphere (world centre and radius); quads and OBJ meshes ->
+              Python BSDF plugin (tools/mitsuba_phong.py; Mitsuba 3 has no Phong); any of
+              the three may be a texture
+  textures -> a texture entry {"texture": FILE, "scale", "encoding", "wrap", "filter"}
+              (docs/scene-format.md, "Textures") becomes an in-memory bitmap with raw
+              true: the file's values made linear here as trc makes them (PNG/JPEG
+              value / (2^n - 1), sRGB-decoded unless "encoding" is linear; EXR as
+              stored), times "scale" and the blend's 1/(1-w) or 1/w, filter_type
+              bilinear/nearest, wrap_mode repeat/clamp/mirror (one mode for both axes in
+              Mitsuba: "wrap" [s, t] with s != t is refused); GGX's alpha and a scalar
+              parameter read the red channel as one-channel bitmaps. Mitsuba's bitmap has
+              trc's conventions: uv (0, 0) at the image's top-left, texel centres at
+              ((x + 0.5)/w, (y + 0.5)/h), OpenGL's mirrored repeat; PLY texture
+              coordinates are taken as they are, so trc's (v down) go in unchanged
+              (tools/README.md, "Textures"); textured phong parameters go to the
+              trcphong plugin as such bitmaps, evaluated per point
+  spheres  -> analytic sphere (world centre and radius; with a rotation, to_world, so
+              that its uv turn with it as trc's do); quads and OBJ meshes ->
               world-space triangle meshes (PLY) with trc's fan triangulation, trc's
-              zero-area skipping, OBJ normals or trc's area-weighted smooth normals
+              zero-area skipping, OBJ normals or trc's area-weighted smooth normals,
+              texture coordinates (OBJ's v flipped to trc's 1 - v, a quad's (0,0) to (1,1))
   point    -> point emitter with the same intensity
   camera   -> perspective, fov_axis x, look_at(eye, target, up); box rfilter,
               float32 RGB hdrfilm; path integrator with max_depth = B + 2
@@ -89,9 +105,13 @@ def check_supported(scene, path):
         kind = mat.get("type")
         if kind not in ("diffuse", "ggx", "phong", "emitter"):
             raise InputError(f"{path}: materials.{name}.type: unknown material type {kind!r}")
-        if kind == "phong":
-            problem = mitsuba_phong.parameter_problem(mat.get("diffuse", [0.5] * 3), mat.get("specular", [0.2] * 3),
-                                                      mat.get("exponent", 30.0))
+        textured = [key for key, v in mat.items() if isinstance(v, dict)]
+        for key in textured:
+            check_texture_entry(mat[key], f"{path}: materials.{name}.{key}")
+        if kind == "phong":  # a textured parameter's values are checked as they are read (texture_values)
+            constant = {k: v for k, v in (("diffuse", [0.5] * 3), ("specular", [0.2] * 3), ("exponent", 30.0))}
+            constant.update({k: mat[k] for k in constant if k in mat and k not in textured})
+            problem = mitsuba_phong.parameter_problem(constant["diffuse"], constant["specular"], constant["exponent"])
             if problem:
                 raise InputError(f"{path}: materials.{name}: {problem}")
     for i, obj in enumerate(scene.get("objects", [])):
@@ -190,10 +210,10 @@ def eval_camera(keys, t):
 # ---------------------------------------------------------------- geometry
 
 def parse_obj(path):
-    """(positions (n,3), normals (m,3), faces [[(vi, ni), ...]]) of an OBJ, 0-based, ni -1 if none."""
+    """(positions (n,3), normals (m,3), texcoords (k,2), faces [[(vi, ti, ni), ...]]) of an OBJ, 0-based, -1 if none."""
     if not os.path.isfile(path):
         raise InputError(f"{path}: cannot open OBJ file")
-    positions, normals, faces = [], [], []
+    positions, normals, texcoords, faces = [], [], [], []
     with open(path, encoding="utf-8", errors="replace") as f:
         for line in f:
             parts = line.split()
@@ -203,39 +223,46 @@ def parse_obj(path):
                 positions.append([float(x) for x in parts[1:4]])
             elif parts[0] == "vn":
                 normals.append([float(x) for x in parts[1:4]])
+            elif parts[0] == "vt":
+                texcoords.append([float(x) for x in (parts[1:3] + ["0"])[:2]])
             elif parts[0] == "f":
-                faces.append([_obj_index(tok, len(positions), len(normals)) for tok in parts[1:]])
-    return np.asarray(positions, np.float64).reshape(-1, 3), np.asarray(normals, np.float64).reshape(-1, 3), faces
+                faces.append([_obj_index(tok, len(positions), len(texcoords), len(normals)) for tok in parts[1:]])
+    return (np.asarray(positions, np.float64).reshape(-1, 3), np.asarray(normals, np.float64).reshape(-1, 3),
+            np.asarray(texcoords, np.float64).reshape(-1, 2), faces)
 
 
-def _obj_index(token, nv, nn):
-    """(vertex index, normal index) of one OBJ face token, 0-based; negative = relative."""
-    fields = token.split("/")
-    vi = int(fields[0])
-    vi = vi - 1 if vi > 0 else nv + vi
-    ni = -1
-    if len(fields) >= 3 and fields[2]:
-        ni = int(fields[2])
-        ni = ni - 1 if ni > 0 else nn + ni
-    return vi, ni
+def _obj_index(token, nv, nt, nn):
+    """(vertex, texture coordinate, normal index) of one OBJ face token, 0-based, -1 if absent; negative = relative."""
+    fields = token.split("/") + ["", ""]
+
+    def index(text, n):
+        if not text:
+            return -1
+        i = int(text)
+        return i - 1 if i > 0 else n + i
+
+    return index(fields[0], nv), index(fields[1], nt), index(fields[2], nn)
 
 
 def obj_mesh(path, smooth):
-    """Model-space (positions, normals or None, triangles) exactly as trc builds them."""
-    pos, nrm, faces = parse_obj(path)
-    vertex_of, out_pos, out_nrm, tris = {}, [], [], []
+    """Model-space (positions, normals or None, uvs or None, triangles) exactly as trc builds them; uvs in trc's
+    convention (v down: OBJ's 1 - v, core/scene/obj_loader.cpp)."""
+    pos, nrm, tex, faces = parse_obj(path)
+    vertex_of, out_pos, out_nrm, out_uv, tris = {}, [], [], [], []
 
     def vertex(idx):
         if idx not in vertex_of:
             vertex_of[idx] = len(out_pos)
             out_pos.append(pos[idx[0]])
-            out_nrm.append(nrm[idx[1]] if idx[1] >= 0 else np.zeros(3))
+            out_nrm.append(nrm[idx[2]] if idx[2] >= 0 else np.zeros(3))
+            out_uv.append([tex[idx[1]][0], 1.0 - tex[idx[1]][1]] if idx[1] >= 0 else [0.0, 0.0])
         return vertex_of[idx]
 
-    any_normal = any(ni >= 0 for face in faces for _, ni in face)
-    all_normal = all(ni >= 0 for face in faces for _, ni in face)
+    any_normal = any(ni >= 0 for face in faces for _, _, ni in face)
+    all_normal = all(ni >= 0 for face in faces for _, _, ni in face)
     if any_normal and not all_normal:
         raise InputError(f"{path}: OBJ with normals on only some faces is not supported by the converter")
+    any_uv = any(ti >= 0 for face in faces for _, ti, _ in face)
     for face in faces:
         v = [vertex(idx) for idx in face]
         for k in range(1, len(v) - 1):
@@ -250,7 +277,7 @@ def obj_mesh(path, smooth):
     normals = np.asarray(out_nrm) if any_normal else None
     if normals is None and smooth:
         normals = smooth_normals(positions, triangles)
-    return positions, normals, triangles
+    return positions, normals, (np.asarray(out_uv) if any_uv else None), triangles
 
 
 def smooth_normals(positions, triangles):
@@ -265,22 +292,27 @@ def smooth_normals(positions, triangles):
 
 
 def quad_mesh(quad):
-    """(positions, None, triangles) of trc's quad: (o, o+u, o+u+v), (o, o+u+v, o+v)."""
+    """(positions, None, uvs, triangles) of trc's quad: (o, o+u, o+u+v), (o, o+u+v, o+v), uv (0,0) at o, (1,1) at
+    o+u+v (docs/algorithms.md §7.8)."""
     o = np.asarray(quad.get("origin", [0, 0, 0]), np.float64)
     u = np.asarray(quad["edge_u"], np.float64)
     v = np.asarray(quad["edge_v"], np.float64)
-    return np.array([o, o + u, o + u + v, o + v]), None, np.array([[0, 1, 2], [0, 2, 3]])
+    return (np.array([o, o + u, o + u + v, o + v]), None, np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]),
+            np.array([[0, 1, 2], [0, 2, 3]]))
 
 
-def write_ply(path, positions, normals, triangles):
-    """Binary little-endian PLY with float32 positions (and normals) and int32 faces."""
-    has_n = normals is not None
+def write_ply(path, positions, normals, triangles, uvs=None):
+    """Binary little-endian PLY with float32 positions (normals, texture coordinates u, v) and int32 faces. Mitsuba's
+    PLY loader takes u, v as they are (its flip_tex_coords defaults to false there, true only for OBJ files)."""
+    columns = [positions] + [a for a in (normals, uvs) if a is not None]
     header = ["ply", "format binary_little_endian 1.0", f"element vertex {len(positions)}",
               "property float x", "property float y", "property float z"]
-    if has_n:
+    if normals is not None:
         header += ["property float nx", "property float ny", "property float nz"]
+    if uvs is not None:
+        header += ["property float u", "property float v"]
     header += [f"element face {len(triangles)}", "property list uchar int vertex_indices", "end_header"]
-    verts = np.hstack([positions, normals]) if has_n else positions
+    verts = np.hstack(columns)
     faces = np.empty(len(triangles), dtype=[("n", "u1"), ("i", "<i4", 3)])
     faces["n"], faces["i"] = 3, triangles
     with open(path, "wb") as f:
@@ -302,61 +334,209 @@ def srgb(color):
 
 
 def diffuse_bsdf(albedo):
-    return {"type": "diffuse", "reflectance": srgb(albedo)}
+    return {"type": "diffuse", "reflectance": albedo if isinstance(albedo, dict) else srgb(albedo)}
 
 
 def ggx_bsdf(alpha, specular):
-    return {"type": "roughconductor", "distribution": "ggx", "alpha": float(alpha),
-            "material": "none", "specular_reflectance": srgb(specular)}
+    return {"type": "roughconductor", "distribution": "ggx", "alpha": alpha if isinstance(alpha, dict) else float(alpha),
+            "material": "none", "specular_reflectance": specular if isinstance(specular, dict) else srgb(specular)}
 
 
-def material_bsdf(mat):
-    """Mitsuba BSDF dict equal to trc's BRDF (two-sided; emitters are black)."""
+class _Constant:
+    """A parameter without a texture: its value (a colour, or a scalar's one number) everywhere."""
+
+    def __init__(self, value):
+        self.value = np.asarray(value, np.float64)
+
+    def mean(self):
+        return self.value
+
+    def peak(self):
+        return float(np.max(self.value))
+
+    def scaled(self, k):
+        return self.value * k
+
+
+def material_bsdf(mat, textures=None):
+    """Mitsuba BSDF dict equal to trc's BRDF (two-sided; emitters are black); textures (a TextureReader) reads the
+    material's texture entries."""
     kind = mat["type"]
+
+    def param(key, default, colour=True):
+        v = mat.get(key, default)
+        if isinstance(v, dict):
+            return textures.read(key, v, colour)
+        return _Constant(v if colour or not isinstance(v, (int, float)) else [v])
+
     if kind == "emitter":
         return diffuse_bsdf([0.0, 0.0, 0.0])
     if kind == "diffuse":
-        return {"type": "twosided", "bsdf": diffuse_bsdf(mat.get("albedo", [0.5] * 3))}
-    if kind == "phong":  # trc's defaults (brdf/material_table.cpp)
-        return {"type": "twosided", "bsdf": {"type": mitsuba_phong.NAME,
-                                             "diffuse": [float(x) for x in mat.get("diffuse", [0.5] * 3)],
-                                             "specular": [float(x) for x in mat.get("specular", [0.2] * 3)],
-                                             "exponent": float(mat.get("exponent", 30.0))}}
-    d = np.asarray(mat.get("diffuse", [0.0] * 3), np.float64)
-    s = np.asarray(mat.get("specular", [1.0] * 3), np.float64)
-    alpha = mat.get("alpha", 0.1)
-    ld, ls = luminance(d), luminance(s)
-    if ls <= 0.0:
-        inner = diffuse_bsdf(d)
-    elif ld <= 0.0:
-        inner = ggx_bsdf(alpha, s)
+        return {"type": "twosided", "bsdf": diffuse_bsdf(param("albedo", [0.5] * 3).scaled(1.0))}
+    if kind == "phong":  # trc's defaults (brdf/material_table.cpp); textures as bitmaps the plugin evaluates per point
+        def colour(key, default):
+            p = param(key, default)
+            return [float(x) for x in p.value] if isinstance(p, _Constant) else p.scaled(1.0)
+
+        e = param("exponent", 30.0, colour=False)
+        return {"type": "twosided", "bsdf": {"type": mitsuba_phong.NAME, "diffuse": colour("diffuse", [0.5] * 3),
+                                             "specular": colour("specular", [0.2] * 3),
+                                             "exponent": float(e.value[0]) if isinstance(e, _Constant) else e.scaled(1.0, minimum=1e-4)}}
+    d, s = param("diffuse", [0.0] * 3), param("specular", [1.0] * 3)
+    alpha = param("alpha", 0.1, colour=False)
+    alpha = float(alpha.value[0]) if isinstance(alpha, _Constant) else alpha.scaled(1.0, minimum=1e-4)
+    # The lobe weight from the mean colours: any w in (0, 1) gives the same BSDF (only the lobe sampling changes).
+    ld, ls = luminance(d.mean()), luminance(s.mean())
+    if s.peak() <= 0.0:
+        inner = diffuse_bsdf(d.scaled(1.0))
+    elif d.peak() <= 0.0:
+        inner = ggx_bsdf(alpha, s.scaled(1.0))
     else:
         w = ls / (ld + ls)  # blendbsdf: (1 - w) * bsdf_0 + w * bsdf_1
         inner = {"type": "blendbsdf", "weight": w,
-                 "bsdf_0": diffuse_bsdf(d / (1.0 - w)), "bsdf_1": ggx_bsdf(alpha, s / w)}
+                 "bsdf_0": diffuse_bsdf(d.scaled(1.0 / (1.0 - w))), "bsdf_1": ggx_bsdf(alpha, s.scaled(1.0 / w))}
     return {"type": "twosided", "bsdf": inner}
+
+
+# ---------------------------------------------------------------- textures
+
+WRAPS = ("repeat", "clamp", "mirror")  # trc's names (core/scene/texture_library.cpp) are Mitsuba's wrap_mode names
+FILTERS = {"bilinear": "bilinear", "nearest": "nearest"}  # trc's filter -> Mitsuba's filter_type
+
+
+def check_texture_entry(entry, where):
+    """Refuse a texture entry trc would refuse or Mitsuba's bitmap cannot hold (one wrap mode for both axes)."""
+    unknown = sorted(set(entry) - {"texture", "scale", "encoding", "wrap", "filter"})
+    if unknown:
+        raise InputError(f"{where}.{unknown[0]}: unknown key")
+    if not isinstance(entry.get("texture"), str) or not entry["texture"]:
+        raise InputError(f"{where}.texture: expected a file name")
+    if entry["texture"].startswith("#"):
+        raise InputError(f"{where}.texture: {entry['texture']!r} is a loader's key, not a file (export the scene with trc export)")
+    wrap = entry.get("wrap", "repeat")
+    modes = wrap if isinstance(wrap, list) else [wrap, wrap]
+    if len(modes) != 2 or any(m not in WRAPS for m in modes):
+        raise InputError(f"{where}.wrap: expected one of {', '.join(WRAPS)} or two of them [s, t] (got {wrap!r})")
+    if modes[0] != modes[1]:
+        raise InputError(f"{where}.wrap: [{modes[0]}, {modes[1]}]: Mitsuba 3's bitmap has one wrap mode for both axes, "
+                         "so a texture wrapped differently along u and v has no Mitsuba twin")
+    if entry.get("filter", "bilinear") not in FILTERS:
+        raise InputError(f"{where}.filter: expected bilinear or nearest (got {entry.get('filter')!r})")
+    encoding = entry.get("encoding")
+    if encoding not in (None, "srgb", "linear"):
+        raise InputError(f"{where}.encoding: expected srgb or linear (got {encoding!r})")
+    if encoding == "srgb" and entry["texture"].lower().endswith(".exr"):
+        raise InputError(f"{where}.encoding: an OpenEXR texture holds linear values: \"srgb\" does not apply")
+
+
+def srgb_to_linear(c):
+    """IEC 61966-2-1 sRGB decoding, as trc's srgbToLinear (core/image/texture.cpp, docs/algorithms.md §7.7)."""
+    c = np.clip(c, 0.0, 1.0)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def texture_values(path, encoding):
+    """float64 (h, w, 3) linear values of an image file as trc's loadTexture makes them (core/image/texture.cpp):
+    PNG/JPEG stored value / (2^n - 1), sRGB-decoded unless encoding is linear, grey as r = g = b, alpha dropped;
+    OpenEXR's floats as they are. Row 0 is the image's top row. InputError (one line) when it cannot be read."""
+    import mitsuba as mi
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: cannot open image file (missing or not a file)")
+    try:
+        bitmap = mi.Bitmap(path)
+    except Exception as e:  # Mitsuba's loaders raise RuntimeError with their own (possibly multi-line) text
+        raise InputError(f"{path}: cannot read image ({' '.join(str(e).split())})")
+    raw = np.array(bitmap, copy=True)
+    if raw.ndim == 2:
+        raw = raw[:, :, None]
+    channels = {"Y": 1, "YA": 1, "RGB": 3, "RGBA": 3}.get(str(bitmap.pixel_format()).split(".")[-1])
+    if channels is None:
+        raise InputError(f"{path}: image of pixel format {bitmap.pixel_format()} is not one trc reads")
+    raw = raw[:, :, :channels]
+    if np.issubdtype(raw.dtype, np.integer):
+        values = raw.astype(np.float64) / float(np.iinfo(raw.dtype).max)
+        if encoding != "linear":
+            values = srgb_to_linear(values)
+    else:  # OpenEXR: linear floats, encoding does not apply
+        values = raw.astype(np.float64)
+        if not np.all(np.isfinite(values)) or np.any(values < 0):
+            raise InputError(f"{path}: a texel is negative or not finite (trc's textures hold values >= 0)")
+    return np.repeat(values, 3, axis=2) if channels == 1 else values
+
+
+class TextureReader:
+    """Reads a material's texture entries (paths relative to the scene file) as Mitsuba bitmap textures."""
+
+    def __init__(self, mi, scene_dir, where):
+        self.mi, self.scene_dir, self.where = mi, scene_dir, where
+
+    def read(self, key, entry, colour):
+        check_texture_entry(entry, f"{self.where}.{key}")
+        path = entry["texture"] if os.path.isabs(entry["texture"]) else os.path.join(self.scene_dir, entry["texture"])
+        try:
+            values = texture_values(path, entry.get("encoding", "srgb" if colour else "linear"))
+        except InputError as e:
+            raise InputError(f"{self.where}.{key}.texture: {e}")
+        scale = np.asarray(entry.get("scale", 1.0), np.float64).reshape(-1)
+        values = values * scale if colour else values[:, :, :1] * scale[0]  # a scalar reads the red channel
+        return _Texture(self.mi, values, entry)
+
+
+class _Texture:
+    """A texture entry's linear values (factor applied) and sampler; scaled() gives the Mitsuba bitmap texture."""
+
+    def __init__(self, mi, values, entry):
+        self.mi, self.values = mi, values
+        wrap = entry.get("wrap", "repeat")
+        self.wrap = wrap[0] if isinstance(wrap, list) else wrap
+        self.filter = FILTERS[entry.get("filter", "bilinear")]
+
+    def mean(self):
+        return self.values.reshape(-1, self.values.shape[2]).mean(axis=0) * np.ones(3)
+
+    def peak(self):
+        return float(self.values.max())
+
+    def scaled(self, k, minimum=None):
+        """{"type": "bitmap"} of the values times k (clamped below to `minimum`, trc's smallest lobe parameter): raw
+        float texels, no sRGB or spectral conversion by Mitsuba."""
+        v = self.values * k
+        if minimum is not None:
+            v = np.maximum(v, minimum)
+        # Mitsuba pads an image narrower than 2 texels (textures/bitmap.cpp prepare_bitmap); a repeated texel reads the
+        # same under every wrap mode and filter, padding need not.
+        v = np.repeat(v, 2, axis=0) if v.shape[0] == 1 else v
+        v = np.repeat(v, 2, axis=1) if v.shape[1] == 1 else v
+        return {"type": "bitmap", "bitmap": self.mi.Bitmap(np.ascontiguousarray(v, dtype=np.float32)), "raw": True,
+                "filter_type": self.filter, "wrap_mode": self.wrap}
 
 
 # ---------------------------------------------------------------- conversion
 
-def object_shape(obj, mat, xf, scene_dir, mesh_dir, index):
-    """Mitsuba shape dict of one trc object at the evaluated transform xf."""
+def object_shape(mi, obj, mat, xf, scene_dir, mesh_dir, index, textures):
+    """Mitsuba shape dict of one trc object at the evaluated transform xf; textures reads its material's textures."""
     if "sphere" in obj:
         sph = obj["sphere"]
-        shape = {"type": "sphere", "center": apply_transform(xf, sph.get("center", [0, 0, 0])).tolist(),
-                 "radius": float(sph["radius"]) * xf[2]}
+        center, radius = np.asarray(sph.get("center", [0, 0, 0]), np.float64), float(sph["radius"])
+        if np.array_equal(xf[1], np.eye(3)):
+            shape = {"type": "sphere", "center": apply_transform(xf, center).tolist(), "radius": radius * xf[2]}
+        else:  # uv of the model-space normal, as trc's (core/render/accel.cpp) and Mitsuba's sphere (its to_object)
+            m = np.eye(4)
+            m[:3, :3] = xf[2] * xf[1] * radius
+            m[:3, 3] = apply_transform(xf, center)
+            shape = {"type": "sphere", "to_world": mi.ScalarTransform4f(m.tolist())}
     else:
         if "quad" in obj:
-            pos, nrm, tris = quad_mesh(obj["quad"])
+            pos, nrm, uvs, tris = quad_mesh(obj["quad"])
         else:
-            pos, nrm, tris = obj_mesh(os.path.join(scene_dir, obj["mesh"]), bool(obj.get("smooth", False)))
+            pos, nrm, uvs, tris = obj_mesh(os.path.join(scene_dir, obj["mesh"]), bool(obj.get("smooth", False)))
         pos = apply_transform(xf, pos)
         if nrm is not None:  # uniform scale: rotating the normals is enough
             nrm = nrm @ xf[1].T
         ply = os.path.join(mesh_dir, f"{index:03d}_{_safe(obj['name'])}.ply")
-        write_ply(ply, pos, nrm, tris)
+        write_ply(ply, pos, nrm, tris, uvs)
         shape = {"type": "ply", "filename": ply, "face_normals": nrm is None}
-    shape["bsdf"] = material_bsdf(mat)
+    shape["bsdf"] = material_bsdf(mat, textures)
     if mat["type"] == "emitter":
         shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [float(x) for x in mat["radiance"]]}}
     return shape
@@ -386,8 +566,9 @@ def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mes
     materials = scene.get("materials", {})
     for i, obj in enumerate(scene.get("objects", [])):
         xf = eval_transform(obj.get("keys", []), frame)
-        out[f"shape_{i:03d}_{_safe(obj['name'])}"] = object_shape(obj, materials[obj["material"]], xf,
-                                                                 scene_dir, mesh_dir, i)
+        textures = TextureReader(mi, scene_dir, f"{scene_path}: materials.{obj['material']}")
+        out[f"shape_{i:03d}_{_safe(obj['name'])}"] = object_shape(mi, obj, materials[obj["material"]], xf,
+                                                                 scene_dir, mesh_dir, i, textures)
     for i, light in enumerate(scene.get("lights", [])):
         xf = eval_transform(light.get("keys", []), frame)
         out[f"light_{i:03d}"] = {"type": "point",

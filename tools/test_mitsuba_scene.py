@@ -26,6 +26,13 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
               exit status 2, one line, nothing written.
   phong       the converter maps phong to twosided trcphong with trc's defaults (the
               plugin itself: tools/test_mitsuba_phong.py).
+  textures    the converter's bitmap textures against trc's lookup written again in NumPy
+              (docs/algorithms.md §7.7) at 407 uv in and outside [0, 1], every wrap mode
+              and filter, colour and scalar, sRGB and linear PNG decoding, a one-texel-high
+              texture; a direct-lit render of textured quads (JSON quad, OBJ with vt) and a
+              turned textured Phong sphere: the top-left quadrant red in both, trc and Mitsuba
+              within 5% on 95% of 4x4 blocks (128 spp); bad texture entries (wrap [s, t] with s != t,
+              a missing or corrupt file): exit 2, one line.
 
 Exit status: 0 all checks pass, 1 otherwise.
 """
@@ -171,6 +178,159 @@ def check_corner(trc, out):
         check(abs(ratio - 1) < 0.1, f"corner: {label} emitter power trc/mitsuba = {ratio:.3f} (within 10%)")
 
 
+# ---------------------------------------------------------------- textures
+
+def trc_lookup(values, u, v, wrap, filt):
+    """trc's texture lookup (docs/algorithms.md §7.7, core/image/texture.cpp), written again in NumPy: values
+    (h, w, c) row 0 at the top, uv (0, 0) the top-left corner, wrap per axis, bilinear between texel centres."""
+    h, w = values.shape[:2]
+
+    def reduce(x):  # one period of the wrap mode, as trc's reduceCoordinate
+        return {"repeat": x - np.floor(x), "mirror": x - 2 * np.floor(0.5 * x), "clamp": np.clip(x, 0, 1)}[wrap]
+
+    def index(i, n):  # OpenGL 4.6 core, Coordinate Wrapping and Texel Selection; docs/algorithms.md §7.7
+        if wrap == "repeat":
+            return np.mod(i, n)
+        if wrap == "mirror":
+            m = np.mod(i, 2 * n)
+            return np.where(m < n, m, 2 * n - 1 - m)
+        return np.clip(i, 0, n - 1)
+
+    x, y = reduce(u) * w, reduce(v) * h
+    if filt == "nearest":
+        return values[index(np.floor(y).astype(int), h), index(np.floor(x).astype(int), w)]
+    x, y = x - 0.5, y - 0.5
+    i, j = np.floor(x).astype(int), np.floor(y).astype(int)
+    a, b = (x - i)[:, None], (y - j)[:, None]
+    i0, i1, j0, j1 = index(i, w), index(i + 1, w), index(j, h), index(j + 1, h)
+    top = values[j0, i0] + a * (values[j0, i1] - values[j0, i0])
+    bottom = values[j1, i0] + a * (values[j1, i1] - values[j1, i0])
+    return top + b * (bottom - top)
+
+
+def mitsuba_lookup(mi, texture_dict, u, v, channels):
+    """The Mitsuba texture's values (n, channels) at uv."""
+    import drjit as dr
+    tex = mi.load_dict(texture_dict)
+    si = dr.zeros(mi.SurfaceInteraction3f, len(u))
+    si.uv = mi.Point2f(u.astype(np.float32), v.astype(np.float32))
+    out = tex.eval(si) if channels == 3 else tex.eval_1(si)
+    return np.array(out).reshape(channels, -1).T
+
+
+def write_png(path, pixels):
+    """An 8-bit PNG of uint8 pixels (h, w, c), through Mitsuba's own writer."""
+    import mitsuba as mi
+    mi.Bitmap(np.ascontiguousarray(pixels, dtype=np.uint8)).write(path)
+
+
+def check_texture_lookups(out):
+    """The converter's bitmap textures read what trc reads at every uv, for each wrap mode and filter."""
+    mi = ms._mitsuba(ms.DEFAULT_VARIANT)
+    rng = np.random.default_rng(7)
+    pixels = rng.integers(0, 256, size=(3, 5, 3), dtype=np.uint8)  # 5 wide, 3 high: rows and columns differ
+    png = os.path.join(out, "lookup.png")
+    write_png(png, pixels)
+    srgb = ms.texture_values(png, "srgb")
+    expect = np.where(pixels / 255.0 <= 0.04045, pixels / 255.0 / 12.92, ((pixels / 255.0 + 0.055) / 1.055) ** 2.4)
+    check(np.allclose(srgb, expect, rtol=1e-12) and np.allclose(ms.texture_values(png, "linear"), pixels / 255.0),
+          "textures: an 8-bit PNG decodes as trc's value / 255, sRGB-decoded or linear, row 0 on top")
+    u = np.concatenate([rng.uniform(-2.3, 3.1, 400), (np.arange(5) + 0.5) / 5, [0.0, 1.0]])
+    v = np.concatenate([rng.uniform(-2.3, 3.1, 400), (np.arange(5) % 3 + 0.5) / 3, [0.0, 1.0]])
+    reader = ms.TextureReader(mi, out, "lookup")
+    for wrap in ms.WRAPS:
+        for filt in ms.FILTERS:
+            entry = {"texture": "lookup.png", "wrap": wrap, "filter": filt, "scale": [0.5, 1.0, 2.0]}
+            colour = reader.read("albedo", entry, True)
+            got = mitsuba_lookup(mi, colour.scaled(1.0), u, v, 3)
+            want = trc_lookup(srgb * [0.5, 1.0, 2.0], u, v, wrap, filt)
+            err = float(np.max(np.abs(got - want)))
+            check(err < 2e-5, f"textures: {wrap}/{filt} colour lookups equal trc's at 407 uv (max difference {err:.2g})")
+            scalar = reader.read("alpha", dict(entry, scale=0.5), False)
+            got = mitsuba_lookup(mi, scalar.scaled(1.0, minimum=1e-4), u, v, 1)
+            want = np.maximum(trc_lookup(ms.texture_values(png, "linear")[:, :, :1] * 0.5, u, v, wrap, filt), 1e-4)
+            err = float(np.max(np.abs(got - want)))
+            check(err < 2e-5, f"textures: {wrap}/{filt} scalar (red channel) lookups equal trc's (max difference {err:.2g})")
+    # A texture one texel wide or high, which Mitsuba would pad, reads its texel everywhere.
+    write_png(os.path.join(out, "thin.png"), pixels[:1])
+    thin = reader.read("albedo", {"texture": "thin.png", "encoding": "linear"}, True)
+    got = mitsuba_lookup(mi, thin.scaled(1.0), u, v, 3)
+    err = float(np.max(np.abs(got - trc_lookup(pixels[:1] / 255.0, u, v, "repeat", "bilinear"))))
+    check(err < 2e-5, f"textures: a 5x1 texture reads as trc's (max difference {err:.2g})")
+
+
+def orientation_scene(folder):
+    """A direct-lit scene of textured diffuse surfaces whose texture has a different colour in each quadrant: a
+    quad facing the camera, an OBJ quad with texture coordinates (GGX) beside it, and a turned Phong sphere whose
+    colours and exponent are textures."""
+    quadrants = np.zeros((8, 8, 3), np.uint8)
+    quadrants[:4, :4], quadrants[:4, 4:], quadrants[4:, :4], quadrants[4:, 4:] = (230, 30, 30), (30, 230, 30), (30, 30, 230), (230, 230, 230)
+    write_png(os.path.join(folder, "quadrants.png"), quadrants)
+    with open(os.path.join(folder, "uvquad.obj"), "w") as f:  # OBJ's v up: (0, 1) at the top-left corner
+        f.write("v -0.4 -0.4 0\nv 0.4 -0.4 0\nv 0.4 0.4 0\nv -0.4 0.4 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n")
+    tex = {"texture": "quadrants.png", "filter": "nearest"}
+    scene = {"camera": {"resolution": [48, 32], "fov": 60, "keys": [{"eye": [0, 0, 2.2], "target": [0, 0, 0]}]},
+             "materials": {"q": {"type": "diffuse", "albedo": tex},
+                           "p": {"type": "phong", "diffuse": dict(tex, scale=[0.6, 0.6, 0.6]), "specular": dict(tex, encoding="linear", scale=0.4),
+                                 "exponent": {"texture": "quadrants.png", "scale": 60, "filter": "nearest"}},
+                           "g": {"type": "ggx", "diffuse": dict(tex, wrap="mirror"), "specular": [0.2, 0.2, 0.2],
+                                 "alpha": {"texture": "quadrants.png", "scale": 0.5, "wrap": "clamp"}}},
+             "objects": [{"name": "quad", "quad": {"origin": [-1.25, 0.4, 0], "edge_u": [0.8, 0, 0], "edge_v": [0, -0.8, 0]},
+                          "material": "q"},
+                         {"name": "obj", "mesh": "uvquad.obj", "material": "g"},
+                         {"name": "ball", "sphere": {"radius": 0.35}, "material": "p",
+                          "keys": [{"frame": 0, "translate": [0.85, 0, 0], "rotate": [1, 0.3, 0, 100]}]}],
+             "lights": [{"type": "point", "position": [0, 0, 2.0], "intensity": [3, 3, 3]}],
+             "render": {"spp": 16, "bounces": 0}}
+    path = os.path.join(folder, "orientation.json")
+    with open(path, "w") as f:
+        json.dump(scene, f, indent=1)
+    return path
+
+
+def check_texture_orientation(trc, out):
+    """Textures land where trc puts them in both renderers: the quads' top-left quadrant red, and trc and Mitsuba
+    agree block by block, the turned sphere included."""
+    # 128 spp: at 16 the blocks on the nearest-filtered quadrant edges and silhouettes differ by the pixel jitter alone
+    # (87.9% within 5%); at 128, 100%.
+    t, m = render_both(trc, orientation_scene(out), out, 128, 0, (48, 32))
+    for name, img in (("trc", t), ("mitsuba", m)):
+        for label, (y, x) in (("quad", (12, 4)), ("OBJ quad", (12, 20))):
+            px = img[y, x]
+            check(px[0] > 3 * px[1] and px[0] > 3 * px[2], f"textures {name}: the {label}'s top-left quadrant is red {px.round(3)}")
+    bt, bm = t.reshape(8, 4, 12, 4, 3).mean(axis=(1, 3)), m.reshape(8, 4, 12, 4, 3).mean(axis=(1, 3))
+    lit = bt > 0.02
+    rel = np.abs(bt - bm)[lit] / bt[lit]
+    check(float(np.mean(rel < 0.05)) >= 0.95,
+          f"textures: {100 * np.mean(rel < 0.05):.1f}% of 4x4 block channels within 5% (trc vs Mitsuba, target 95%)")
+    # The sphere's blocks (pixels 8..23 down, 32..47 across) above 0.005: every one within 5% (measured: 2.4% at most;
+    # with the plugin's exponent texture replaced by its constant 30, 12.3%).
+    ball = np.zeros_like(lit)
+    ball[2:6, 8:] = True
+    seen = ball & (bt > 0.005)
+    worst = float(np.max(np.abs(bt - bm)[seen] / bt[seen]))
+    check(worst <= 0.05, f"textures: the turned Phong sphere's blocks within {100 * worst:.1f}% (target 5%)")
+
+
+def check_texture_errors(out):
+    """Bad texture entries: exit status 2, one line naming the scene, key and file, nothing written."""
+    scene = json.load(open(orientation_scene(out)))
+    with open(os.path.join(out, "corrupt.png"), "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\nnot really")
+    cases = {"wrap [repeat, clamp]": (dict(scene["materials"]["q"]["albedo"], wrap=["repeat", "clamp"]), "materials.q.albedo.wrap"),
+             "missing file": ({"texture": "nope.png"}, "nope.png"),
+             "corrupt file": ({"texture": "corrupt.png"}, "corrupt.png")}
+    for label, (entry, needle) in cases.items():
+        bad = dict(scene, materials=dict(scene["materials"], q={"type": "diffuse", "albedo": entry}))
+        path = os.path.join(out, "bad-texture.json")
+        with open(path, "w") as f:
+            json.dump(bad, f)
+        p = run_tool(path, "--out", os.path.join(out, "x.exr"), "--spp", "1")
+        lines = p.stderr.strip().splitlines()
+        check(p.returncode == 2 and len(lines) == 1 and needle in lines[0] and "materials.q.albedo" in lines[0]
+              and not os.path.exists(os.path.join(out, "x.exr")), f"errors: texture {label}: exit 2, one line ({p.stderr.strip()!r})")
+
+
 # ---------------------------------------------------------------- keys
 
 def check_keys():
@@ -237,6 +397,9 @@ def main():
     check_errors(args.out)
     check_cornell(args.trc, args.out)
     check_corner(args.trc, args.out)
+    check_texture_lookups(args.out)
+    check_texture_orientation(args.trc, args.out)
+    check_texture_errors(args.out)
     print(f"{len(FAILURES)} check(s) failed" if FAILURES else "all checks passed")
     return 1 if FAILURES else 0
 

@@ -27,7 +27,8 @@ The mapping (see tools/README.md):
               so (1-w)*diffuse/(1-w)/pi + w*specular/w*GGX is exactly trc's BRDF
               (a single diffuse or roughconductor when one part is zero)
   emitter  -> area emitter with a black BSDF (trc emitters reflect nothing); Mitsuba
-              emits on the side of the shape normal, as trc does
+              emits on the side of the shape normal, as trc does; an emitter mesh gets
+              face_normals (trc emits by the geometric normal, Mitsuba would use vertex normals)
   phong    -> twosided trcphong(diffuse, specular, exponent): trc's modified Phong as a
               Python BSDF plugin (tools/mitsuba_phong.py; Mitsuba 3 has no Phong); any of
               the three may be a texture
@@ -535,7 +536,10 @@ def object_shape(mi, obj, mat, xf, scene_dir, mesh_dir, index, textures):
             nrm = nrm @ xf[1].T
         ply = os.path.join(mesh_dir, f"{index:03d}_{_safe(obj['name'])}.ply")
         write_ply(ply, pos, nrm, tris, uvs)
-        shape = {"type": "ply", "filename": ply, "face_normals": nrm is None}
+        # An emitter's front side and its area measure are its geometric normal's in trc (core/render/shading.cpp
+        # emitted, emitters.cpp); Mitsuba's area emitter would take a mesh's vertex normals for both (render/mesh.cpp
+        # sample_position, emitters/area.cpp), which on a smooth-shaded tessellated sphere lamp made it 0.3% dimmer.
+        shape = {"type": "ply", "filename": ply, "face_normals": nrm is None or mat["type"] == "emitter"}
     shape["bsdf"] = material_bsdf(mat, textures)
     if mat["type"] == "emitter":
         shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [float(x) for x in mat["radiance"]]}}

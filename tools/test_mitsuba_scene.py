@@ -33,6 +33,8 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
               turned textured Phong sphere: the top-left quadrant red in both, trc and Mitsuba
               within 5% on 95% of 4x4 blocks (128 spp); bad texture entries (wrap [s, t] with s != t,
               a missing or corrupt file): exit 2, one line.
+  emitters    an emitter mesh with vertex normals gets face_normals (trc emits by the
+              geometric normal), a reflecting one keeps its normals.
 
 Exit status: 0 all checks pass, 1 otherwise.
 """
@@ -312,6 +314,21 @@ def check_texture_orientation(trc, out):
     check(worst <= 0.05, f"textures: the turned Phong sphere's blocks within {100 * worst:.1f}% (target 5%)")
 
 
+def check_emitter_normals(out):
+    """An emitter mesh with vertex normals goes to Mitsuba with face normals: trc emits by the geometric normal, Mitsuba's
+    area emitter would use the vertex normals (a smooth tessellated sphere lamp was 0.3% dimmer there, 15 standard errors
+    in textured-orbit.gltf's mean); a reflecting mesh keeps its normals."""
+    mi = ms._mitsuba(ms.DEFAULT_VARIANT)
+    path = os.path.join(out, "smooth.obj")
+    with open(path, "w") as f:
+        f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0.1 0 1\nvn 0 0.1 1\nvn 0 0 1\nf 1//1 2//2 3//3\n")
+    obj, xf = {"name": "lamp", "mesh": "smooth.obj"}, ms.eval_transform([], 0)
+    lamp = ms.object_shape(mi, obj, {"type": "emitter", "radiance": [1, 1, 1]}, xf, out, out, 0, None)
+    wall = ms.object_shape(mi, obj, {"type": "diffuse"}, xf, out, out, 1, None)
+    check(lamp["face_normals"] and not wall["face_normals"],
+          f"emitters: an emitter mesh gets face_normals, a diffuse one keeps its vertex normals ({lamp['face_normals']}, {wall['face_normals']})")
+
+
 def check_texture_errors(out):
     """Bad texture entries: exit status 2, one line naming the scene, key and file, nothing written."""
     scene = json.load(open(orientation_scene(out)))
@@ -400,6 +417,7 @@ def main():
     check_texture_lookups(args.out)
     check_texture_orientation(args.trc, args.out)
     check_texture_errors(args.out)
+    check_emitter_normals(args.out)
     print(f"{len(FAILURES)} check(s) failed" if FAILURES else "all checks passed")
     return 1 if FAILURES else 0
 

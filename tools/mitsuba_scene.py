@@ -15,9 +15,10 @@ Options and defaults:
   --out FILE.exr    float32 RGB EXR to write (default: out/mitsuba/<scene>_frame_NNNN.exr)
   --seed S          Mitsuba sampler seed (default: 0)
   --variant V       Mitsuba variant (default: llvm_ad_rgb)
-  --xml FILE.xml    also write the scene as Mitsuba XML (meshes as PLY files in
-                    FILE-meshes/ next to it; Phong is <bsdf type="trcphong">, so loading
-                    it needs tools/mitsuba_phong.py's register() first) (default: none)
+  --xml FILE.xml    also write the scene as Mitsuba XML (meshes as PLY files and textures
+                    as float EXR files in FILE-meshes/ next to it; Phong is <bsdf
+                    type="trcphong">, so loading it needs tools/mitsuba_phong.py's
+                    register() first) (default: none)
 
 The mapping (see tools/README.md):
   diffuse  -> twosided diffuse(albedo)
@@ -611,7 +612,7 @@ def load_frame(scene_path, frame=0, spp=None, bounces=None, resolution=None, see
             raise InputError(f"{scene_path}: malformed scene ({type(e).__name__}: {e}); "
                              "`trc info` names the problem")
         if xml:
-            write_xml(mi, d, xml)
+            write_xml(mi, d, xml, mesh_dir)
         return mi, mi.load_dict(d), spp  # the PLY files are read here, so tmp may go
 
 
@@ -666,11 +667,25 @@ def _mitsuba(variant):
     return mi
 
 
-def write_xml(mi, scene_dict, path):
-    """Write the scene dict as Mitsuba XML, atomically."""
+def _bitmaps_to_files(node, folder, count=None):
+    """A copy of a scene dict whose in-memory bitmap textures are float EXR files in folder (XML holds no Bitmap)."""
+    count = count if count is not None else [0]
+    if isinstance(node, dict):
+        out = {k: _bitmaps_to_files(v, folder, count) for k, v in node.items()}
+        if out.get("type") == "bitmap" and "bitmap" in out:
+            path = os.path.join(folder, f"texture_{count[0]:03d}.exr")
+            count[0] += 1
+            out.pop("bitmap").write(path)
+            out["filename"] = path
+        return out
+    return node
+
+
+def write_xml(mi, scene_dict, path, texture_dir):
+    """Write the scene dict as Mitsuba XML, atomically; its textures go to texture_dir as EXR files."""
     tmp = _temp_name(path)
     try:
-        state = mi.parser.parse_dict(mi.parser.ParserConfig(mi.variant()), scene_dict)
+        state = mi.parser.parse_dict(mi.parser.ParserConfig(mi.variant()), _bitmaps_to_files(scene_dict, texture_dir))
         for i in range(len(state.nodes)):  # the parser knows no Python plugin's object type
             if state.nodes[i].props.plugin_name() == mitsuba_phong.NAME:
                 state.nodes[i].type = mi.ObjectType.BSDF

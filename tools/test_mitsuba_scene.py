@@ -32,7 +32,8 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
               texture; a direct-lit render of textured quads (JSON quad, OBJ with vt) and a
               turned textured Phong sphere: the top-left quadrant red in both, trc and Mitsuba
               within 5% on 95% of 4x4 blocks (128 spp); bad texture entries (wrap [s, t] with s != t,
-              a missing or corrupt file): exit 2, one line.
+              a missing or corrupt file): exit 2, one line; --xml writes the textures as
+              EXR files and renders the same.
   emitters    an emitter mesh with vertex normals gets face_normals (trc emits by the
               geometric normal), a reflecting one keeps its normals.
 
@@ -314,6 +315,18 @@ def check_texture_orientation(trc, out):
     check(worst <= 0.05, f"textures: the turned Phong sphere's blocks within {100 * worst:.1f}% (target 5%)")
 
 
+def check_texture_xml(out):
+    """--xml writes the in-memory bitmaps as EXR files beside the XML, which renders the same image."""
+    mi = ms._mitsuba(ms.DEFAULT_VARIANT)
+    xml = os.path.join(out, "orientation.xml")
+    _, scene, _ = ms.load_frame(orientation_scene(out), spp=4, resolution=(48, 32), xml=xml)
+    a = ms.render_loaded(mi, scene, 4, 1)[0]
+    b = ms.render_loaded(mi, mi.load_file(xml), 4, 1)[0]
+    err = float(np.max(np.abs(a - b) / (np.abs(a) + 1e-3)))
+    files = sorted(f for f in os.listdir(os.path.join(out, "orientation-meshes")) if f.endswith(".exr"))
+    check(err < 1e-3 and len(files) == 6, f"textures: --xml writes {len(files)} EXR textures and renders the same (max difference {err:.2g})")
+
+
 def check_emitter_normals(out):
     """An emitter mesh with vertex normals goes to Mitsuba with face normals: trc emits by the geometric normal, Mitsuba's
     area emitter would use the vertex normals (a smooth tessellated sphere lamp was 0.3% dimmer there, 15 standard errors
@@ -417,6 +430,7 @@ def main():
     check_texture_lookups(args.out)
     check_texture_orientation(args.trc, args.out)
     check_texture_errors(args.out)
+    check_texture_xml(args.out)
     check_emitter_normals(args.out)
     print(f"{len(FAILURES)} check(s) failed" if FAILURES else "all checks passed")
     return 1 if FAILURES else 0

@@ -6,6 +6,8 @@
 #include "brdf/textured_material.h"
 #include "core/util/json_reader.h"
 
+#include <cctype>
+
 namespace trc {
 
 namespace {

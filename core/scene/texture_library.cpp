@@ -3,6 +3,8 @@
 #include "core/util/content_hash.h"
 #include "core/util/json_reader.h"
 
+#include <cctype>
+
 namespace trc {
 
 const EnumNames<TextureWrap> &textureWrapNames() {
@@ -28,6 +30,14 @@ std::string directoryOf(const std::string &file) {
     return slash == std::string::npos ? std::string() : file.substr(0, slash + 1);
 }
 
+/// Whether a texture file's name ends in ".exr" (any case): OpenEXR, whose values are linear (core/image/texture.h loadTexture).
+bool isExrName(const std::string &n) {
+    if (n.size() < 4) return false;
+    std::string ext = n.substr(n.size() - 4);
+    for (char &c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".exr";
+}
+
 /// The enumerated setting `key` of a texture entry, `def` when absent.
 template <class E> E readSetting(const JsonReader &t, const char *key, const EnumNames<E> &names, E def) {
     auto v = t.find(key);
@@ -50,6 +60,8 @@ TextureEntry readTextureEntry(const JsonReader &v, bool colour, TextureLibrary &
     e.sampler.filter = readSetting(v, "filter", textureFilterNames(), TextureFilter::Bilinear);
     const JsonReader name = v.at("texture");
     const std::string n = name.string();
+    if (auto enc = v.find("encoding"); enc && encoding == TextureEncoding::Srgb && isExrName(n))
+        enc->fail("an OpenEXR texture holds linear values: \"srgb\" does not apply (give \"linear\" or leave \"encoding\" out)");
     try {
         e.texture = textures.get(n.empty() || n[0] == '/' || n[0] == '#' ? n : directoryOf(name.file()) + n, encoding);
     } catch (const InputError &err) {

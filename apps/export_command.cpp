@@ -119,9 +119,34 @@ nlohmann::json texturedJson(const TexturedLobes &l, const std::string &name, Tex
     return {{"type", "diffuse"}, {"albedo", param(l.diffuse, "albedo", true)}};
 }
 
-/// A material as a trc JSON "materials" entry, from what its BSDF holds (its textures join `files`).
-nlohmann::json materialJson(const Material &m, const std::string &name, TextureFiles &files) {
-    if (m.isEmitter()) return {{"type", "emitter"}, {"radiance", vec(m.radiance)}};
+/// A texture entry naming the EXR file of `t` (linear) with the sampler's wrap and filter, plus `extra`'s keys.
+nlohmann::json textureEntryJson(const Texture &t, const TextureSampler &s, const std::string &stem, TextureFiles &files, nlohmann::json extra) {
+    extra["texture"] = files.add(&t, stem);
+    extra["wrap"] = {textureWrapNames().name(s.wrapS), textureWrapNames().name(s.wrapT)};
+    extra["filter"] = textureFilterNames().name(s.filter);
+    return extra;
+}
+
+/// A material's cut-out and normal map as its "cutout" and "normal_map" keys (docs/scene-format.md), written into `j`.
+void surfaceJson(const Material &m, const std::string &name, TextureFiles &files, nlohmann::json &j) {
+    if (const auto &c = m.cutout) {
+        if (c->texture)
+            j["cutout"] = textureEntryJson(*c->texture, c->sampler, name + "-coverage", files, {{"scale", c->factor}, {"cutoff", c->cutoff}});
+        else
+            j["cutout"] = c->factor >= c->cutoff ? 1.0f : 0.0f; // a constant coverage against the default cutoff 0.5
+    }
+    if (const auto &n = m.normalMap) j["normal_map"] = textureEntryJson(*n->texture, n->sampler, name + "-normal", files, {{"scale", n->scale}});
+}
+
+/// A material's type and BSDF (or emission) parameters as a trc JSON "materials" entry.
+nlohmann::json materialBsdfJson(const Material &m, const std::string &name, TextureFiles &files) {
+    if (m.isEmitter()) {
+        SurfaceParameter radiance;
+        radiance.factor = m.radiance;
+        radiance.texture = m.emission;
+        radiance.sampler = m.emissionSampler;
+        return {{"type", "emitter"}, {"radiance", parameterJson(radiance, true, name + "-radiance", files)}};
+    }
     if (m.textured) {
         if (auto *t = dynamic_cast<const TexturedMaterial *>(m.textured.get())) return texturedJson(t->lobes(), name, files);
         throw InputError("trc export: material '" + m.name + "' (type " + m.type + ") has textures with no trc JSON form to export");
@@ -132,6 +157,13 @@ nlohmann::json materialJson(const Material &m, const std::string &name, TextureF
     if (auto *p = dynamic_cast<const Phong *>(m.bsdf.get()))
         return {{"type", "phong"}, {"diffuse", vec(p->diffuseReflectance())}, {"specular", vec(p->specularReflectance())}, {"exponent", p->exponent()}};
     throw InputError("trc export: material '" + m.name + "' (type " + m.type + ") has no trc JSON form to export");
+}
+
+/// A material as a trc JSON "materials" entry, from what its BSDF holds (its textures join `files`).
+nlohmann::json materialJson(const Material &m, const std::string &name, TextureFiles &files) {
+    nlohmann::json j = materialBsdfJson(m, name, files);
+    surfaceJson(m, name, files, j);
+    return j;
 }
 
 void appendf(std::string &out, const char *fmt, float a, float b, float c, const char *tag) {
@@ -268,10 +300,14 @@ int exportCommand(const std::vector<std::string> &argv) {
     }
     for (const MeshFile &f : meshFiles) writeTextAtomically((dir / f.path).string(), f.text);
     for (const TextureFiles::File &f : textureFiles.files) {
-        Image image(f.texture->width(), f.texture->height());
+        // R, G, B and A: a cut-out reads its coverage from the alpha channel.
+        Image image(f.texture->width(), f.texture->height()), alpha(image.width, image.height);
         for (int y = 0; y < image.height; ++y)
-            for (int x = 0; x < image.width; ++x) image.at(x, y) = f.texture->texel(x, y).head<3>();
-        writeExr(image, (dir / f.path).string());
+            for (int x = 0; x < image.width; ++x) {
+                image.at(x, y) = f.texture->texel(x, y).head<3>();
+                alpha.at(x, y) = Color3f::Constant(f.texture->texel(x, y)[3]);
+            }
+        writeExr({{kColorChannels, &image}, {{"A", "", ""}, &alpha}}, (dir / f.path).string());
     }
     writeTextAtomically((dir / "scene.json").string(), out.dump(2) + "\n"); // last: a scene.json names only written meshes
     std::cout << "trc export: " << scene.path << " frame " << frame << " -> " << (dir / "scene.json").string() << " (" << objects.size() << " objects, "

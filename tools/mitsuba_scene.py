@@ -46,6 +46,10 @@ The mapping (see tools/README.md):
               coordinates are taken as they are, so trc's (v down) go in unchanged
               (tools/README.md, "Textures"); textured phong parameters go to the
               trcphong plugin as such bitmaps, evaluated per point
+  normal_map -> Mitsuba's normalmap around the BSDF, its texels (2c - 1)(scale, scale, 1) re-encoded
+              (Mitsuba frames the texel's normal by dp/du, as trc does)
+  cutout   -> Mitsuba's mask around the BSDF, opacity 1 where factor x alpha reaches the cutoff
+              (nearest texels: exact against trc's nearest filter); refused on an emitter
   spheres  -> analytic sphere (world centre and radius; with a rotation, to_world, so
               that its uv turn with it as trc's do); quads and OBJ meshes ->
               world-space triangle meshes (PLY) with trc's fan triangulation, trc's
@@ -111,7 +115,9 @@ def check_supported(scene, path):
             raise InputError(f"{path}: materials.{name}.type: unknown material type {kind!r}")
         textured = [key for key, v in mat.items() if isinstance(v, dict)]
         for key in textured:
-            check_texture_entry(mat[key], f"{path}: materials.{name}.{key}")
+            check_texture_entry(mat[key], f"{path}: materials.{name}.{key}", extra=("cutoff",) if key == "cutout" else ())
+        if "cutout" in mat and kind == "emitter":  # Mitsuba's mask hides a surface, not its area emitter
+            raise InputError(f"{path}: materials.{name}.cutout: a cut-out emitter has no Mitsuba 3 twin")
         if kind == "phong":  # a textured parameter's values are checked as they are read (texture_values)
             constant = {k: v for k, v in (("diffuse", [0.5] * 3), ("specular", [0.2] * 3), ("exponent", 30.0))}
             constant.update({k: mat[k] for k in constant if k in mat and k not in textured})
@@ -408,9 +414,9 @@ WRAPS = ("repeat", "clamp", "mirror")  # trc's names (core/scene/texture_library
 FILTERS = {"bilinear": "bilinear", "nearest": "nearest"}  # trc's filter -> Mitsuba's filter_type
 
 
-def check_texture_entry(entry, where):
+def check_texture_entry(entry, where, extra=()):
     """Refuse a texture entry trc would refuse or Mitsuba's bitmap cannot hold (one wrap mode for both axes)."""
-    unknown = sorted(set(entry) - {"texture", "scale", "encoding", "wrap", "filter"})
+    unknown = sorted(set(entry) - {"texture", "scale", "encoding", "wrap", "filter", *extra})
     if unknown:
         raise InputError(f"{where}.{unknown[0]}: unknown key")
     if not isinstance(entry.get("texture"), str) or not entry["texture"]:
@@ -439,7 +445,7 @@ def srgb_to_linear(c):
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def texture_values(path, encoding):
+def texture_values(path, encoding, alpha=False):
     """float64 (h, w, 3) linear values of an image file as trc's loadTexture makes them (core/image/texture.cpp):
     PNG/JPEG stored value / (2^n - 1), sRGB-decoded unless encoding is linear, grey as r = g = b, alpha dropped;
     OpenEXR's floats as they are. Row 0 is the image's top row. InputError (one line) when it cannot be read."""
@@ -456,6 +462,11 @@ def texture_values(path, encoding):
     channels = {"Y": 1, "YA": 1, "RGB": 3, "RGBA": 3}.get(str(bitmap.pixel_format()).split(".")[-1])
     if channels is None:
         raise InputError(f"{path}: image of pixel format {bitmap.pixel_format()} is not one trc reads")
+    if alpha:  # the coverage a cut-out reads: the alpha channel, linear, 1 where the image has none
+        fmt = str(bitmap.pixel_format()).split(".")[-1]
+        a = raw[:, :, -1:] if fmt in ("YA", "RGBA") else np.ones(raw.shape[:2] + (1,), raw.dtype)
+        scale = float(np.iinfo(raw.dtype).max) if np.issubdtype(raw.dtype, np.integer) else 1.0
+        return np.repeat(a.astype(np.float64) / scale, 3, axis=2)
     raw = raw[:, :, :channels]
     if np.issubdtype(raw.dtype, np.integer):
         values = raw.astype(np.float64) / float(np.iinfo(raw.dtype).max)
@@ -474,11 +485,11 @@ class TextureReader:
     def __init__(self, mi, scene_dir, where):
         self.mi, self.scene_dir, self.where = mi, scene_dir, where
 
-    def read(self, key, entry, colour):
-        check_texture_entry(entry, f"{self.where}.{key}")
+    def read(self, key, entry, colour, alpha=False):
+        check_texture_entry(entry, f"{self.where}.{key}", extra=("cutoff",) if alpha else ())
         path = entry["texture"] if os.path.isabs(entry["texture"]) else os.path.join(self.scene_dir, entry["texture"])
         try:
-            values = texture_values(path, entry.get("encoding", "srgb" if colour else "linear"))
+            values = texture_values(path, entry.get("encoding", "srgb" if colour else "linear"), alpha)
         except InputError as e:
             raise InputError(f"{self.where}.{key}.texture: {e}")
         scale = np.asarray(entry.get("scale", 1.0), np.float64).reshape(-1)
@@ -543,10 +554,37 @@ def object_shape(mi, obj, mat, xf, scene_dir, mesh_dir, index, textures):
         # emitted, emitters.cpp); Mitsuba's area emitter would take a mesh's vertex normals for both (render/mesh.cpp
         # sample_position, emitters/area.cpp), which on a smooth-shaded tessellated sphere lamp made it 0.3% dimmer.
         shape = {"type": "ply", "filename": ply, "face_normals": nrm is None or mat["type"] == "emitter"}
-    shape["bsdf"] = material_bsdf(mat, textures)
+    shape["bsdf"] = surface_bsdf(mat, material_bsdf(mat, textures), textures)
     if mat["type"] == "emitter":
-        shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [float(x) for x in mat["radiance"]]}}
+        radiance = mat["radiance"]
+        shape["emitter"] = {"type": "area", "radiance": textures.read("radiance", radiance, True).scaled(1.0) if isinstance(radiance, dict)
+                            else {"type": "rgb", "value": [float(x) for x in radiance]}}
     return shape
+
+
+def surface_bsdf(mat, bsdf, textures):
+    """bsdf under the material's normal map (Mitsuba's normalmap, which frames the texel's normal by dp/du as trc does,
+    docs/algorithms.md §7.8) and cut-out (Mitsuba's mask with opacity 1 where the coverage reaches the cutoff, 0 else:
+    exact with trc's nearest filter; with bilinear the hole's edge follows the texels instead of trc's contour)."""
+    n = mat.get("normal_map")
+    if n is not None:
+        t = textures.read("normal_map", {k: v for k, v in n.items() if k != "scale"} | {"encoding": "linear"}, True)
+        s = float(n.get("scale", 1.0))
+        c = 2.0 * t.values - 1.0  # Mitsuba reads n = 2 c - 1 from raw texels: give it trc's (x s, y s, z)
+        c[:, :, :2] *= s
+        t.values = (c + 1.0) * 0.5
+        bsdf = {"type": "normalmap", "normalmap": t.scaled(1.0), "bsdf": bsdf}
+    c = mat.get("cutout")
+    if c is not None:
+        if isinstance(c, dict):
+            t = textures.read("cutout", {k: v for k, v in c.items() if k != "cutoff"}, False, alpha=True)
+            t.values = (t.values >= float(c.get("cutoff", 0.5))).astype(np.float64)
+            t.filter = "nearest"
+            opacity = t.scaled(1.0)
+        else:
+            opacity = {"type": "rgb", "value": [1.0 if float(c) >= 0.5 else 0.0] * 3}
+        bsdf = {"type": "mask", "opacity": opacity, "bsdf": bsdf}
+    return bsdf
 
 
 def _safe(name):
@@ -567,8 +605,11 @@ def sensor_dict(mi, scene, frame, spp, width, height, seed):
 def convert(mi, scene, scene_path, frame, spp, bounces, width, height, seed, mesh_dir):
     """Mitsuba scene dict of one frame of a (checked) trc scene; meshes go to mesh_dir as PLY."""
     scene_dir = os.path.dirname(os.path.abspath(scene_path))
+    # Mitsuba's path integrator tests shadow rays against a mask's hidden parts too (its ray_test sees every surface);
+    # volpath traces them through null interactions, as trc's cut-outs let light through (docs/algorithms.md §7.8).
+    cut = any("cutout" in m for m in scene.get("materials", {}).values())
     out = {"type": "scene",
-           "integrator": {"type": "path", "max_depth": int(bounces) + 2},
+           "integrator": {"type": "volpath" if cut else "path", "max_depth": int(bounces) + 2},
            "sensor": sensor_dict(mi, scene, frame, spp, width, height, seed)}
     materials = scene.get("materials", {})
     for i, obj in enumerate(scene.get("objects", [])):

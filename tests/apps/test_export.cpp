@@ -74,13 +74,17 @@ void checkRoundTrip(const std::string &scene, int frame) {
 
 /// A textured JSON scene with motion in `dir` (scene.json): a GGX floor (OBJ with texture coordinates beyond [0, 1]
 /// and normals, turning and sliding) with a bilinear sRGB diffuse texture wrapped [repeat, mirror] and a nearest
-/// clamped alpha texture; a Phong quad with textured specular and exponent; a turning sphere with a mirrored albedo.
+/// clamped alpha texture; a Phong quad with textured specular and exponent and a normal map; a turning sphere with a
+/// mirrored albedo and a cut-out; a textured lamp.
 std::string texturedScene(const test::TempDir &dir) {
     std::vector<unsigned char> tiles;
     for (int y = 0; y < 4; ++y)
         for (int x = 0; x < 4; ++x) tiles.insert(tiles.end(), {(unsigned char)(40 + 60 * x), (unsigned char)(30 + 70 * y), (unsigned char)((x + y) % 2 ? 220 : 20)});
     test::writeFile(dir.file("tiles.png"), test::pngBytes(4, 4, 3, tiles));
     test::writeFile(dir.file("rough.png"), test::pngBytes(4, 2, 1, {20, 80, 140, 250, 250, 140, 80, 20}));
+    std::vector<unsigned char> holes;
+    for (int k = 0; k < 16; ++k) holes.insert(holes.end(), {200, 200, 200, (unsigned char)(k % 3 ? 255 : 30)});
+    test::writeFile(dir.file("holes.png"), test::pngBytes(4, 4, 4, holes));
     test::writeFile(dir.file("floor.obj"), "v -1 0 1\nv 1 0 1\nv 1 0 -1\nv -1 0 -1\nvt 0 0\nvt 3 0\nvt 3 2.5\nvt 0 2.5\n"
                                            "vn 0 1 0\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
     const nlohmann::json j = {
@@ -94,9 +98,12 @@ std::string texturedScene(const test::TempDir &dir) {
           {"shiny", {{"type", "phong"},
                      {"diffuse", {0.2, 0.3, 0.2}},
                      {"specular", {{"texture", "tiles.png"}, {"encoding", "linear"}, {"scale", 0.5}}},
-                     {"exponent", {{"texture", "rough.png"}, {"scale", 40}}}}},
-          {"ball", {{"type", "diffuse"}, {"albedo", {{"texture", "tiles.png"}, {"wrap", "mirror"}, {"filter", "nearest"}}}}},
-          {"lamp", {{"type", "emitter"}, {"radiance", {6, 6, 6}}}}}},
+                     {"exponent", {{"texture", "rough.png"}, {"scale", 40}}},
+                     {"normal_map", {{"texture", "tiles.png"}, {"scale", 0.5}}}}},
+          {"ball", {{"type", "diffuse"},
+                    {"albedo", {{"texture", "tiles.png"}, {"wrap", "mirror"}, {"filter", "nearest"}}},
+                    {"cutout", {{"texture", "holes.png"}, {"cutoff", 0.4}, {"filter", "nearest"}}}}},
+          {"lamp", {{"type", "emitter"}, {"radiance", {{"texture", "tiles.png"}, {"scale", {6, 6, 6}}}}}}}},
         {"objects",
          {{{"name", "floor"}, {"mesh", "floor.obj"}, {"material", "tiles"},
            {"keys", {{{"frame", 0}}, {{"frame", 4}, {"translate", {0.2, 0, -0.1}}, {"rotate", {0, 1, 0, 40}}}}}},
@@ -121,8 +128,9 @@ TEST_CASE("trc export of a textured scene gives the same hits, texture coordinat
     const test::Run e = test::runTrc(dir, "export " + scene + " --frame 3 --out " + out);
     INFO(e.err);
     REQUIRE(e.status == 0);
-    // The textures are linear float EXR files beside the scene, each written once: tiles.png serves three parameters
-    // in two encodings (two textures), rough.png two in one; the sampler and the factor come along.
+    // The textures are linear float EXR files beside the scene, each written once: tiles.png serves five parameters
+    // in two encodings (two textures: sRGB colours and the lamp; linear specular and normal map), rough.png two in one,
+    // holes.png the cut-out; the sampler and the factor come along.
     const nlohmann::json j = nlohmann::json::parse(test::slurp(out + "/scene.json"));
     const nlohmann::json &m = j["materials"];
     INFO(m.dump(1));
@@ -138,7 +146,11 @@ TEST_CASE("trc export of a textured scene gives the same hits, texture coordinat
     CHECK(m["shiny"]["specular"]["texture"] != m["tiles"]["diffuse"]["texture"]);
     size_t files = 0;
     for (const auto &f : std::filesystem::directory_iterator(out + "/textures")) files += f.path().extension() == ".exr" ? 1 : 0;
-    CHECK(files == 3);
+    CHECK(files == 4);
+    CHECK(m["shiny"]["normal_map"]["texture"] == m["shiny"]["specular"]["texture"]);
+    CHECK(m["shiny"]["normal_map"]["scale"] == 0.5);
+    CHECK(m["ball"]["cutout"]["cutoff"] == Approx(0.4));
+    CHECK(m["lamp"]["radiance"]["texture"] == m["tiles"]["diffuse"]["texture"]);
     CHECK(test::slurp(out + "/meshes/floor.obj").find("\nvt ") != std::string::npos);
 
     Scene a = loadScene(scene), b = loadScene(out + "/scene.json");

@@ -36,6 +36,8 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
               within 5% on 95% of 4x4 blocks (128 spp); bad texture entries (wrap [s, t] with s != t,
               a missing or corrupt file): exit 2, one line; --xml writes the textures as
               EXR files and renders the same.
+  emitters    textured emitters seen directly (a quad red at its uv origin in both, a turned
+              sphere), trc and Mitsuba within 5% on 95% of 4x4 blocks at 1024 spp.
   emitters    an emitter mesh with vertex normals gets face_normals (trc emits by the
               geometric normal), a reflecting one keeps its normals.
 
@@ -45,6 +47,7 @@ Exit status: 0 all checks pass, 1 otherwise.
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 
@@ -321,6 +324,7 @@ def check_texture_xml(out):
     """--xml writes the in-memory bitmaps as EXR files beside the XML, which renders the same image."""
     mi = ms._mitsuba(ms.DEFAULT_VARIANT)
     xml = os.path.join(out, "orientation.xml")
+    shutil.rmtree(os.path.join(out, "orientation-meshes"), ignore_errors=True)  # count only this run's textures
     _, scene, _ = ms.load_frame(orientation_scene(out), spp=4, resolution=(48, 32), xml=xml)
     a = ms.render_loaded(mi, scene, 4, 1)[0]
     b = ms.render_loaded(mi, mi.load_file(xml), 4, 1)[0]
@@ -342,6 +346,33 @@ def check_emitter_normals(out):
     wall = ms.object_shape(mi, obj, {"type": "diffuse"}, xf, out, out, 1, None)
     check(lamp["face_normals"] and not wall["face_normals"],
           f"emitters: an emitter mesh gets face_normals, a diffuse one keeps its vertex normals ({lamp['face_normals']}, {wall['face_normals']})")
+
+
+def check_texture_emitters(trc, out):
+    """Textured emitters seen directly (nothing else in the scene, so no light-selection noise): a quad whose uv origin
+    quadrant is red in both, and a turned sphere; trc and Mitsuba within 5% on 95% of 4x4 block channels."""
+    orientation_scene(out)  # writes quadrants.png
+    lamp = {"type": "emitter", "radiance": {"texture": "quadrants.png", "filter": "nearest", "scale": [2, 2, 2]}}
+    scene = {"camera": {"resolution": [48, 32], "fov": 60, "keys": [{"eye": [0, 0, 2.2], "target": [0, 0, 0]}]},
+             "materials": {"lamp": lamp},
+             "objects": [{"name": "quad", "quad": {"origin": [-1.0, -0.4, 0], "edge_u": [0.8, 0, 0], "edge_v": [0, 0.8, 0]},
+                          "material": "lamp"},
+                         {"name": "ball", "sphere": {"radius": 0.4}, "material": "lamp",
+                          "keys": [{"frame": 0, "translate": [0.6, 0, 0], "rotate": [1, 0.3, 0, 100]}]}],
+             "render": {"spp": 16, "bounces": 0}}
+    path = os.path.join(out, "emitters.json")
+    with open(path, "w") as f:
+        json.dump(scene, f, indent=1)
+    # 1024 spp: the blocks on the emitters' silhouettes and texel edges differ by the pixel jitter alone (64 spp: 73.8%
+    # within 5%, 256: 95.1%, 1024: 100%).
+    t, m = render_both(trc, path, out, 1024, 0, (48, 32))
+    for name, img in (("trc", t), ("mitsuba", m)):
+        px = img[20, 10]  # the quad's bottom-left quadrant: its uv origin (0, 0), the image's red top-left
+        check(px[0] > 3 * px[1] and px[0] > 3 * px[2], f"textures {name}: a textured emitter quad is red at its uv origin {px.round(3)}")
+    bt, bm = t.reshape(8, 4, 12, 4, 3).mean(axis=(1, 3)), m.reshape(8, 4, 12, 4, 3).mean(axis=(1, 3))
+    lit = bt > 0.05
+    near = np.abs(bt - bm)[lit] / bt[lit] < 0.05
+    check(float(np.mean(near)) >= 0.95, f"textures: textured emitters, {100 * np.mean(near):.1f}% of 4x4 block channels within 5% (target 95%)")
 
 
 def check_texture_errors(out):
@@ -457,6 +488,7 @@ def main():
     check_corner(args.trc, args.out)
     check_texture_lookups(args.out)
     check_texture_orientation(args.trc, args.out)
+    check_texture_emitters(args.trc, args.out)
     check_texture_errors(args.out)
     check_texture_xml(args.out)
     check_emitter_normals(args.out)

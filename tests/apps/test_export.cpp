@@ -182,6 +182,7 @@ TEST_CASE("trc export of a textured scene gives the same hits, texture coordinat
             REQUIRE(name == b.objects[hb.object].name);
             CHECK((ha.uv - hb.uv).cwiseAbs().maxCoeff() <= 2e-5f);
             const ShadingPoint sa = makeShadingPoint(a, ha, -ray.d), sb = makeShadingPoint(b, hb, -ray.d);
+            CHECK((sa.frame.n - sb.frame.n).cwiseAbs().maxCoeff() <= 1e-4f); // the wall's normal map
             if (!sa.bsdf.get()) continue; // the lamp
             ++hits[name];
             const Vector3f wo = sa.frame.toLocal(-ray.d), w = sa.frame.toLocal(wi);
@@ -193,6 +194,10 @@ TEST_CASE("trc export of a textured scene gives the same hits, texture coordinat
     CHECK(hits["floor"] >= 20);
     CHECK(hits["wall"] >= 20);
     CHECK(hits["ball"] >= 20);
+    // The lamp's radiance texture, read by the two scenes at points of its texels.
+    const Material &la = a.materials[size_t(a.objects[3].materialOf(0))], &lb = b.materials[size_t(b.objects[3].materialOf(0))];
+    for (float u : {0.125f, 0.375f, 0.625f, 0.875f})
+        for (float v : {0.3f, 0.8f}) CHECK(((la.radianceAt(Point2f(u, v)) - lb.radianceAt(Point2f(u, v))).abs() <= 1e-5f * la.radianceAt(Point2f(u, v)).abs() + 1e-6f).all());
 }
 
 TEST_CASE("trc export of the shipped glTF scene's frame 10 renders the same pt pixels", "[cli][export]") {

@@ -53,25 +53,23 @@ Material readDiffuse(const JsonReader &m, TextureLibrary &textures) {
     return makeMaterial(lobes);
 }
 
-Material readPhong(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "diffuse", "specular", "exponent", "cutout", "normal_map"}); // read by the scene loader
+/// A diffuse + specular material of `model` whose lobe parameter is `lobeKey` (docs/scene-format.md gives the defaults).
+Material readTwoLobes(const JsonReader &m, LobeModel model, const char *lobeKey, const Color3f &diffuse, const Color3f &specular, float lobe,
+                      TextureLibrary &textures) {
+    m.expectObject({"type", "diffuse", "specular", lobeKey, "cutout", "normal_map"}); // the last two read by the scene loader
     TexturedLobes lobes;
-    lobes.model = LobeModel::Phong;
-    lobes.diffuse = readParameter(m, "diffuse", Color3f::Constant(0.5f), true, textures);
-    lobes.specular = readParameter(m, "specular", Color3f::Constant(0.2f), true, textures);
-    lobes.lobe = readParameter(m, "exponent", Color3f::Constant(30.0f), false, textures);
+    lobes.model = model;
+    lobes.diffuse = readParameter(m, "diffuse", diffuse, true, textures);
+    lobes.specular = readParameter(m, "specular", specular, true, textures);
+    lobes.lobe = readParameter(m, lobeKey, Color3f::Constant(lobe), false, textures);
     return makeMaterial(lobes);
 }
 
-Material readGGX(const JsonReader &m, TextureLibrary &textures) {
-    m.expectObject({"type", "diffuse", "specular", "alpha", "cutout", "normal_map"}); // read by the scene loader
-    TexturedLobes lobes;
-    lobes.model = LobeModel::GGX;
-    lobes.diffuse = readParameter(m, "diffuse", Color3f::Zero(), true, textures);
-    lobes.specular = readParameter(m, "specular", Color3f::Ones(), true, textures);
-    lobes.lobe = readParameter(m, "alpha", Color3f::Constant(0.1f), false, textures);
-    return makeMaterial(lobes);
+Material readPhong(const JsonReader &m, TextureLibrary &textures) {
+    return readTwoLobes(m, LobeModel::Phong, "exponent", Color3f::Constant(0.5f), Color3f::Constant(0.2f), 30.0f, textures);
 }
+
+Material readGGX(const JsonReader &m, TextureLibrary &textures) { return readTwoLobes(m, LobeModel::GGX, "alpha", Color3f::Zero(), Color3f::Ones(), 0.1f, textures); }
 
 Material readEmitter(const JsonReader &m, TextureLibrary &textures) {
     m.expectObject({"type", "radiance", "cutout", "normal_map"}); // read by the scene loader

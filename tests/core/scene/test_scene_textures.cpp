@@ -47,6 +47,21 @@ std::string errorOf(const std::function<void()> &f) {
     return "";
 }
 
+/// A glTF unit quad `name` in z = 0 with texture coordinates (0, 0) to (1, 1) and material 0, a camera and a point light.
+test::GltfBuilder texturedQuad(const std::string &name) {
+    test::GltfBuilder g;
+    const int pos = g.vec3(test::unitQuad());
+    const int uv = g.accessor(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, test::kFloat, "VEC2", 4);
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    g.j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}}}}});
+    g.node({{"name", name}, {"mesh", 0}});
+    g.camera();
+    g.j["extensionsUsed"] = {"KHR_lights_punctual"};
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1.0}}};
+    g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0, 0, 2}}});
+    return g;
+}
+
 Color3f srgb(int r, int g, int b) { return Color3f(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f)); }
 
 } // namespace
@@ -151,16 +166,7 @@ TEST_CASE("OBJ: texture coordinates with v flipped to trc's convention, and map_
 
 TEST_CASE("glTF: base colour and metallic-roughness textures bake into diffuse, specular and alpha per texel (§7.6)", "[texture][gltf]") {
     test::TempDir dir;
-    test::GltfBuilder g;
-    const int pos = g.vec3(test::unitQuad());
-    const int uv = g.accessor(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, test::kFloat, "VEC2", 4);
-    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
-    g.j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}}}}});
-    g.node({{"name", "quad"}, {"mesh", 0}});
-    g.camera();
-    g.j["extensionsUsed"] = {"KHR_lights_punctual"};
-    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1.0}}};
-    g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0, 0, 2}}});
+    test::GltfBuilder g = texturedQuad("quad");
     test::writeFile(dir.file("base.png"), twoTexelPng());
     // Metallic-roughness: G = roughness, B = metallic. Left: rough 0.8 dielectric; right: smooth-ish metal.
     test::writeFile(dir.file("mr.png"), test::pngBytes(2, 1, 3, {0, 204, 0, 0, 102, 255}));
@@ -225,16 +231,7 @@ TEST_CASE("a textured emitter emits its texel's radiance, at a hit and at a poin
 
 TEST_CASE("glTF alpha MASK cuts the surface out where base colour alpha is below alphaCutoff, for every ray", "[texture][gltf][cutout]") {
     test::TempDir dir;
-    test::GltfBuilder g;
-    const int pos = g.vec3(test::unitQuad());
-    const int uv = g.accessor(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, test::kFloat, "VEC2", 4);
-    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
-    g.j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}}}}});
-    g.node({{"name", "leaf"}, {"mesh", 0}});
-    g.camera();
-    g.j["extensionsUsed"] = {"KHR_lights_punctual"};
-    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1.0}}};
-    g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0, 0, 2}}});
+    test::GltfBuilder g = texturedQuad("leaf");
     // Alpha 255 on the left texel, 100 on the right: with the factor 0.8, coverage 0.8 and 0.31 against the cutoff 0.4.
     test::writeFile(dir.file("leaf.png"), test::pngBytes(2, 1, 4, {50, 200, 50, 255, 50, 200, 50, 100}));
     g.j["images"] = {{{"uri", "leaf.png"}}};

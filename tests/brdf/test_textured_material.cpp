@@ -102,7 +102,8 @@ TEST_CASE("a textured GGX's albedo between the grid's nodes is within 1% of the 
 
 TEST_CASE("a textured material plans with its brightest colours and its sharpest lobe", "[brdf][texture]") {
     const TexturedMaterial ggx(ggxLobes(TextureFilter::Bilinear));
-    const auto *g = dynamic_cast<const GGX *>(ggx.planningBsdf().get());
+    const std::shared_ptr<const Bsdf> planned = ggx.planningBsdf();
+    const auto *g = dynamic_cast<const GGX *>(planned.get());
     REQUIRE(g);
     CHECK(g->alpha() == Approx(0.1f));
     CHECK(g->diffuseReflectance().isApprox(Color3f(0.4f, 0.3f, 0.6f)));
@@ -113,7 +114,8 @@ TEST_CASE("a textured material plans with its brightest colours and its sharpest
     l.diffuse.factor = Color3f::Constant(0.5f);
     l.specular.factor = Color3f::Constant(0.2f);
     l.lobe = textured(Color3f::Constant(10.0f), row({Color3f::Constant(2.0f), Color3f::Constant(8.0f)}), TextureFilter::Bilinear);
-    const auto *p = dynamic_cast<const Phong *>(TexturedMaterial(l).planningBsdf().get());
+    const std::shared_ptr<const Bsdf> phong = TexturedMaterial(l).planningBsdf();
+    const auto *p = dynamic_cast<const Phong *>(phong.get());
     REQUIRE(p);
     CHECK(p->exponent() == Approx(80.0f));
 }

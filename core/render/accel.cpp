@@ -38,10 +38,7 @@ static void cutoutFilter(const RTCFilterFunctionNArguments *args) {
         const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
         const Material &mat = c->scene->materials[size_t(m.triangleMaterial[prim])];
         if (!mat.cutout) continue;
-        const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
-        const Eigen::Vector3i &t = m.triangles[prim];
-        const Point2f uv = m.uvs.empty() ? Point2f(Point2f::Zero()) : Point2f((1.0f - u - v) * m.uvs[size_t(t[0])] + u * m.uvs[size_t(t[1])] + v * m.uvs[size_t(t[2])]);
-        if (mat.cutout->removes(uv)) args->valid[i] = 0;
+        if (mat.cutout->removes(m.uvAt(prim, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i)))) args->valid[i] = 0;
     }
 }
 
@@ -247,7 +244,7 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     hit.p = pl.point(w * p0 + u * p1 + v * p2);
     hit.ng = (pl.rotation * (p1 - p0).cross(p2 - p0)).normalized();
     hit.ns = hit.ng;
-    hit.uv = m.uvs.empty() ? Point2f(Point2f::Zero()) : Point2f(w * m.uvs[tri[0]] + u * m.uvs[tri[1]] + v * m.uvs[tri[2]]);
+    hit.uv = m.uvAt(hit.prim, u, v);
     if (!m.uvs.empty() && scene_.materials[size_t(m.triangleMaterial[hit.prim])].normalMap) {
         // dp/du of the triangle: solve [e1 e2] = [dpdu dpdv] [d1 d2] (docs/algorithms.md §7.8).
         const Point2f d1 = m.uvs[tri[1]] - m.uvs[tri[0]], d2 = m.uvs[tri[2]] - m.uvs[tri[0]];

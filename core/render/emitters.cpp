@@ -15,16 +15,22 @@ static float worldArea(const Object &obj, uint32_t prim, float s) {
 Emitters::Emitters(const Accel &accel) {
     const Scene &scene = accel.scene();
     std::vector<float> weights;
+    // A material's emitted power per unit area: a textured emitter's is its texture's mean, so that its primitives are
+    // chosen by it; any positive choice density keeps NEE unbiased. Once per material: the mean reads every texel.
+    std::vector<float> power(scene.materials.size(), 0.0f);
+    for (size_t m = 0; m < power.size(); ++m) {
+        const Material &mat = scene.materials[m];
+        if (mat.isEmitter()) power[m] = luminance(mat.emission ? Color3f(mat.radiance * mat.emission->average().head<3>()) : mat.radiance);
+    }
     for (uint32_t oi = 0; oi < scene.objects.size(); ++oi) {
         const Object &obj = scene.objects[oi];
         for (uint32_t pi = 0; pi < obj.primitiveCount(); ++pi) {
-            const Material &mat = scene.materials[size_t(obj.materialOf(pi))];
-            // A textured emitter is chosen by its texture's mean: any positive choice density keeps NEE unbiased.
-            const float power = luminance(mat.emission ? Color3f(mat.radiance * mat.emission->average().head<3>()) : mat.radiance);
-            if (!mat.isEmitter() || !(power > 0.0f)) continue;
+            const size_t mi = size_t(obj.materialOf(pi));
+            if (!(power[mi] > 0.0f)) continue;
+            const Material &mat = scene.materials[mi];
             const Accel::Placement &pl = accel.placement(oi);
             Prim pr{oi, pi, obj.isSphere, Point3f::Zero(), Vector3f::Zero(), Vector3f::Zero(), Normal3f::UnitZ(), 0.0f,
-                    worldArea(obj, pi, accel.transform(oi).scale), &mat, Point2f::Zero(), Point2f::Zero(), Point2f::Zero(), pl.rotation.transpose()};
+                    worldArea(obj, pi, accel.transform(oi).scale), &mat, &obj.mesh, pl.rotation.transpose()};
             if (obj.isSphere) {
                 pr.p0 = pl.point(obj.sphere.center);
                 pr.radius = obj.sphere.radius * accel.transform(oi).scale;
@@ -34,14 +40,9 @@ Emitters::Emitters(const Accel &accel) {
                 pr.e1 = pl.point(obj.mesh.positions[t[1]]) - pr.p0;
                 pr.e2 = pl.point(obj.mesh.positions[t[2]]) - pr.p0;
                 pr.n = pr.e1.cross(pr.e2).normalized();
-                if (!obj.mesh.uvs.empty()) {
-                    pr.uv0 = obj.mesh.uvs[size_t(t[0])];
-                    pr.uv1 = obj.mesh.uvs[size_t(t[1])];
-                    pr.uv2 = obj.mesh.uvs[size_t(t[2])];
-                }
             }
             prims_.push_back(pr);
-            weights.push_back(pr.area * power);
+            weights.push_back(pr.area * power[mi]);
         }
     }
     double total = 0.0;
@@ -93,7 +94,7 @@ EmitterSample Emitters::sampleArea(float u, const Point2f &u2) const {
         const Point2f b = squareToUniformTriangle(u2);
         es.p = pr.p0 + b.x() * pr.e1 + b.y() * pr.e2;
         es.n = pr.n;
-        uv = (1.0f - b.x() - b.y()) * pr.uv0 + b.x() * pr.uv1 + b.y() * pr.uv2;
+        uv = pr.mesh->uvAt(pr.prim, b.x(), b.y());
     }
     // A cut-away part of an emitter is no surface and emits nothing (docs/algorithms.md §7.8).
     es.radiance = pr.material->cutout && pr.material->cutout->removes(uv) ? Color3f(Color3f::Zero()) : pr.material->radianceAt(uv);

@@ -60,7 +60,7 @@ private:
         Normal3f n; ///< triangle normal
         float radius, area;
         const Material *material;
-        Point2f uv0, uv1, uv2;  ///< a triangle's texture coordinates (zero without any)
+        const TriangleMesh *mesh; ///< a triangle's mesh, for its texture coordinates
         Matrix3f toModel;       ///< a sphere's world-to-model rotation, for its texture coordinates
     };
     std::vector<Prim> prims_;

@@ -38,6 +38,12 @@ nlohmann::json lightToJson(const PointLight &light, const Similarity &at) {
     return j;
 }
 
+Point2f TriangleMesh::uvAt(size_t tri, float b1, float b2) const {
+    if (uvs.empty()) return Point2f::Zero();
+    const Eigen::Vector3i &t = triangles[tri];
+    return (1.0f - b1 - b2) * uvs[size_t(t[0])] + b1 * uvs[size_t(t[1])] + b2 * uvs[size_t(t[2])];
+}
+
 Normal3f NormalMap::apply(const Point2f &uv, const Normal3f &n, const Vector3f &dpdu) const {
     const Vector3f t = dpdu - n * n.dot(dpdu);
     const float len = t.norm();

@@ -63,6 +63,8 @@ struct TriangleMesh {
     std::vector<Eigen::Vector3i> triangles;
     std::vector<int> triangleMaterial;        ///< per triangle, index into Scene::materials
     float area(size_t tri) const;
+    /// Texture coordinates at barycentrics (b1, b2) of triangle `tri` (Embree's u, v); zero without uvs.
+    Point2f uvAt(size_t tri, float b1, float b2) const;
 };
 
 struct Sphere {

@@ -84,6 +84,9 @@ Accel::Accel(const Scene &scene) : scene_(scene) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("cannot create Embree device");
     rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+    packetWidth_ = rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) ? 16
+                   : rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) ? 8
+                                                                                              : 4;
     const Timer build;
     // A scene where nothing moves is one world-space BVH. Otherwise every object is its
     // own model-space scene, instanced with its transform at the current frame.
@@ -191,7 +194,7 @@ bool Accel::intersect(const Ray &ray, Hit &hit) const {
     RTCRayHit rh = toEmbree(ray);
     RayTiming::run(RayTiming::Query::Intersect, [&] { rtcIntersect1(top_, &ctx, &rh); });
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    fillHit(rh, ray, hit);
+    fillHit({rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar}, ray, hit);
     return true;
 }
 
@@ -212,20 +215,117 @@ bool Accel::occluded(const Ray &ray) const {
     return r.tfar < 0.0f; // Embree sets tfar to -inf on a hit
 }
 
+namespace {
+
+/// Embree's packet types and calls of width W (4, 8, 16).
+template <int W> struct Packet;
+template <> struct Packet<4> {
+    using RayHit = RTCRayHit4;
+    using Rays = RTCRay4;
+    static void intersect(const int *valid, RTCScene s, RTCIntersectContext *c, RayHit &rh) { rtcIntersect4(valid, s, c, &rh); }
+    static void occluded(const int *valid, RTCScene s, RTCIntersectContext *c, Rays &r) { rtcOccluded4(valid, s, c, &r); }
+};
+template <> struct Packet<8> {
+    using RayHit = RTCRayHit8;
+    using Rays = RTCRay8;
+    static void intersect(const int *valid, RTCScene s, RTCIntersectContext *c, RayHit &rh) { rtcIntersect8(valid, s, c, &rh); }
+    static void occluded(const int *valid, RTCScene s, RTCIntersectContext *c, Rays &r) { rtcOccluded8(valid, s, c, &r); }
+};
+template <> struct Packet<16> {
+    using RayHit = RTCRayHit16;
+    using Rays = RTCRay16;
+    static void intersect(const int *valid, RTCScene s, RTCIntersectContext *c, RayHit &rh) { rtcIntersect16(valid, s, c, &rh); }
+    static void occluded(const int *valid, RTCScene s, RTCIntersectContext *c, Rays &r) { rtcOccluded16(valid, s, c, &r); }
+};
+
+/// Lane i of a packet's rays: the same fields toEmbree sets for one ray.
+template <class Rays> void setLane(Rays &r, int i, const Ray &ray) {
+    r.org_x[i] = ray.o.x();
+    r.org_y[i] = ray.o.y();
+    r.org_z[i] = ray.o.z();
+    r.dir_x[i] = ray.d.x();
+    r.dir_y[i] = ray.d.y();
+    r.dir_z[i] = ray.d.z();
+    r.tnear[i] = ray.tmin;
+    r.tfar[i] = ray.tmax;
+    r.time[i] = 0.0f;
+    r.mask[i] = 0xFFFFFFFFu;
+    r.id[i] = unsigned(i);
+    r.flags[i] = 0;
+}
+
+} // namespace
+
+template <int W> void Accel::intersectPackets(const Ray *rays, size_t n, Hit *hits, uint8_t *found) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (size_t b = 0; b < n; b += W) {
+        const int m = int(std::min<size_t>(W, n - b));
+        alignas(64) typename Packet<W>::RayHit rh;
+        alignas(64) int valid[W];
+        for (int i = 0; i < W; ++i) {
+            valid[i] = i < m ? -1 : 0;
+            setLane(rh.ray, i, rays[b + size_t(std::min(i, m - 1))]);
+            rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        }
+        RayTiming::run(RayTiming::Query::Intersect, [&] { Packet<W>::intersect(valid, top_, &ctx, rh); }, uint64_t(m));
+        for (int i = 0; i < m; ++i) {
+            found[b + size_t(i)] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+            if (found[b + size_t(i)])
+                fillHit({rh.hit.geomID[i], rh.hit.instID[0][i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], rh.ray.tfar[i]}, rays[b + size_t(i)],
+                        hits[b + size_t(i)]);
+        }
+    }
+}
+
+template <int W> void Accel::occludedPackets(const Ray *rays, size_t n, size_t stride, uint8_t *blocked) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (size_t b = 0; b < n; b += W) {
+        const int m = int(std::min<size_t>(W, n - b));
+        alignas(64) typename Packet<W>::Rays r;
+        alignas(64) int valid[W];
+        for (int i = 0; i < W; ++i) {
+            valid[i] = i < m ? -1 : 0;
+            setLane(r, i, *reinterpret_cast<const Ray *>(reinterpret_cast<const char *>(rays) + (b + size_t(std::min(i, m - 1))) * stride));
+        }
+        RayTiming::run(RayTiming::Query::Occluded, [&] { Packet<W>::occluded(valid, top_, &ctx, r); }, uint64_t(m));
+        for (int i = 0; i < m; ++i) blocked[b + size_t(i)] = r.tfar[i] < 0.0f; // Embree sets tfar to -inf on a hit
+    }
+}
+
+void Accel::setPacketWidth(int width) {
+    if (width != 4 && width != 8 && width != 16) throw std::invalid_argument("packet width " + std::to_string(width) + " is not 4, 8 or 16");
+    packetWidth_ = width;
+}
+
+void Accel::intersect(const Ray *rays, size_t n, Hit *hits, uint8_t *found) const {
+    if (packetWidth_ == 16) intersectPackets<16>(rays, n, hits, found);
+    else if (packetWidth_ == 8) intersectPackets<8>(rays, n, hits, found);
+    else intersectPackets<4>(rays, n, hits, found);
+}
+
+void Accel::occluded(const Ray *rays, size_t n, size_t stride, uint8_t *blocked) const {
+    if (packetWidth_ == 16) occludedPackets<16>(rays, n, stride, blocked);
+    else if (packetWidth_ == 8) occludedPackets<8>(rays, n, stride, blocked);
+    else occludedPackets<4>(rays, n, stride, blocked);
+}
+
 Point2f sphereUv(const Vector3f &n) {
     // (phi / 2 pi, theta / pi) of the model-space normal, as Mitsuba 3's sphere (docs/algorithms.md §7.8).
     const float phi = std::atan2(n.y(), n.x());
     return Point2f((phi < 0.0f ? phi + 2.0f * kPi : phi) * (0.5f * kInvPi), std::acos(std::clamp(n.z(), -1.0f, 1.0f)) * kInvPi);
 }
 
-void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
+void Accel::fillHit(const EmbreeHit &eh, const Ray &ray, Hit &hit) const {
     // Geometry in the top level (a static scene) carries the object index as its geomID.
-    const uint32_t oi = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+    const uint32_t oi = eh.instID != RTC_INVALID_GEOMETRY_ID ? eh.instID : eh.geomID;
     const Object &obj = scene_.objects[oi];
     const Placement &pl = placements_[oi];
-    hit.t = rh.ray.tfar;
+    hit.t = eh.t;
     hit.object = oi;
-    hit.prim = rh.hit.primID;
+    hit.prim = eh.primID;
     if (obj.isSphere) {
         // Re-project onto the sphere in model space: exact normal, tighter point.
         const Point3f local = inverses_[oi].point(ray.o + hit.t * ray.d);
@@ -239,7 +339,7 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     }
     const TriangleMesh &m = obj.mesh;
     const Eigen::Vector3i &tri = m.triangles[hit.prim];
-    const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+    const float u = eh.u, v = eh.v, w = 1.0f - u - v;
     const Point3f &p0 = m.positions[tri[0]], &p1 = m.positions[tri[1]], &p2 = m.positions[tri[2]];
     hit.p = pl.point(w * p0 + u * p1 + v * p2);
     hit.ng = (pl.rotation * (p1 - p0).cross(p2 - p0)).normalized();

@@ -46,6 +46,19 @@ public:
     /// Any hit in (ray.tmin, ray.tmax).
     bool occluded(const Ray &ray) const;
 
+    /// The closest hits of n rays at once, in packets of packetWidth() (docs/algorithms.md §8.6): found[i] says
+    /// whether rays[i] hit, and hits[i] holds its hit when it did. The same hits as intersect() ray by ray.
+    void intersect(const Ray *rays, size_t n, Hit *hits, uint8_t *found) const;
+    /// Whether each of n rays is blocked (any hit in (tmin, tmax)), in packets of packetWidth(); ray i is at byte
+    /// offset i * stride from the first (stride sizeof(Ray) for an array of rays, more for a member of a struct).
+    void occluded(const Ray *rays, size_t n, size_t stride, uint8_t *blocked) const;
+    /// The packet width: Embree's widest native packet on this CPU, 16 (AVX-512), 8 (AVX, AVX2) or 4 (SSE), asked at
+    /// run time, unless setPacketWidth chose another.
+    int packetWidth() const { return packetWidth_; }
+    /// Traces packets of 4, 8 or 16 rays (Embree emulates a width the CPU lacks), for the tests and benchmarks that
+    /// compare them.
+    void setPacketWidth(int width);
+
     const Similarity &transform(size_t object) const { return transforms_[object]; }
 
     /// An object's placement at this frame as matrices, for the per-hit transforms.
@@ -71,8 +84,16 @@ public:
         const Scene *scene;
     };
 
+    /// What Embree reports of one closest hit: the ids and barycentrics fillHit turns into a Hit.
+    struct EmbreeHit {
+        unsigned geomID, instID, primID;
+        float u, v, t;
+    };
+
 private:
-    void fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const;
+    void fillHit(const EmbreeHit &eh, const Ray &ray, Hit &hit) const;
+    template <int W> void intersectPackets(const Ray *rays, size_t n, Hit *hits, uint8_t *found) const;
+    template <int W> void occludedPackets(const Ray *rays, size_t n, size_t stride, uint8_t *blocked) const;
 
     const Scene &scene_;
     RTCDevice device_ = nullptr;
@@ -82,6 +103,7 @@ private:
     std::vector<Similarity> transforms_, inverses_;
     std::vector<Placement> placements_;
     float frame_ = -1.0f, sceneScale_ = 1.0f;
+    int packetWidth_ = 4;
     double buildSeconds_ = 0.0;
     bool committed_ = false; ///< the top level has been built once
     Eigen::AlignedBox3f bounds_;

@@ -3,8 +3,20 @@
 #pragma once
 
 #include "core/render/shading.h"
+#include "core/util/enum_names.h"
+
+#include <vector>
 
 namespace trc {
+
+/// How pt mode traces its camera samples' paths.
+enum class PathBatching {
+    Single, ///< one path at a time, one ray per Embree call (radianceAt)
+    Waves,  ///< a batch of paths a vertex at a time, their rays in packets (radianceBatch, docs/algorithms.md §8.6)
+};
+
+/// single, waves.
+const EnumNames<PathBatching> &pathBatchingNames();
 
 struct PathTracerSettings {
     /// Indirect bounces: 0 = direct light only (Mitsuba max_depth = bounces + 2). Default 3.
@@ -16,6 +28,24 @@ struct PathTracerSettings {
     bool mis = true;
     /// Area-light samples (shadow rays) per path vertex. Default 1.
     int lightSamples = 1;
+    /// pt mode's paths: in waves by default; one at a time for the tests that compare the two.
+    PathBatching batching = PathBatching::Waves;
+};
+
+/// Camera samples shaded together: each one's first hit (its shading point where found is 1), its generator (drawn
+/// up to the camera ray) and its pixel.
+struct SampleBatch {
+    std::vector<ShadingPoint> points;
+    std::vector<PCG32> rngs;
+    std::vector<uint64_t> pixels;
+    std::vector<uint8_t> found;
+    size_t size() const { return points.size(); }
+    void clear() {
+        points.clear();
+        rngs.clear();
+        pixels.clear();
+        found.clear();
+    }
 };
 
 /// The first hit's direct light (its light samples' term) drawn from a stream of its own, and its value: what a
@@ -35,6 +65,12 @@ struct FirstDirect {
 /// ray's first hit with countEmission (core/render/renderer.h finds that hit and its shading point).
 Color3f radianceAt(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const ShadingPoint &sp, bool countEmission,
                    PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr);
+
+/// radianceAt(..., countEmission = true, ...) of every sample of the batch with a first hit (L[i] = 0 for the others),
+/// the batch's paths traced together a vertex at a time with their rays in packets (docs/algorithms.md §8.6). Each
+/// sample draws from its own generator the numbers radianceAt would, so the two agree but for the rounding of
+/// Embree's packet and single-ray kernels. The batch's points become the paths' later vertices.
+void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, SampleBatch &batch, Color3f *L, RayCounters &rays);
 
 /// radianceAt the shading point of `hit`, seen along ray.
 inline Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const Ray &ray, const Hit &hit,

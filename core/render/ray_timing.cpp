@@ -73,9 +73,9 @@ RayTimes RayTiming::totals() {
     return t;
 }
 
-void RayTiming::record(Query kind, uint64_t ticks) {
+void RayTiming::record(Query kind, uint64_t ticks, uint64_t rays) {
     Accumulator &a = threadAccumulator();
-    addOwn(kind == Query::Intersect ? a.intersect : a.occluded, 1);
+    addOwn(kind == Query::Intersect ? a.intersect : a.occluded, rays);
     addOwn(a.ticks, ticks);
 }
 

@@ -1,4 +1,4 @@
-// Opt-in timing of the Embree queries Accel makes (rtcIntersect1, rtcOccluded1), for
+// Opt-in timing of the Embree queries Accel makes (single rays and packets), for
 // `trc bench frame`: how many calls and how long inside them, per thread, summed on
 // request. Off by default; off, a query pays one predictable branch on a relaxed
 // atomic load. On, two time-stamp counter reads per query (rdtsc, about 11 ns each on
@@ -17,8 +17,8 @@ namespace trc {
 
 /// Embree queries made while timing was on, summed over threads.
 struct RayTimes {
-    uint64_t intersect = 0; ///< rtcIntersect1 calls
-    uint64_t occluded = 0;  ///< rtcOccluded1 calls
+    uint64_t intersect = 0; ///< closest-hit rays (one per rtcIntersect1 call, a packet's active rays)
+    uint64_t occluded = 0;  ///< shadow rays (one per rtcOccluded1 call, a packet's active rays)
     double seconds = 0.0;   ///< time inside those calls, summed over threads (thread-seconds)
 
     uint64_t queries() const { return intersect + occluded; }
@@ -38,20 +38,21 @@ public:
     /// frame; differences of two totals give what happened between them.
     static RayTimes totals();
 
-    /// Runs `query` (one Embree call), counting it and its time when the timer is on.
-    template <class F> static void run(Query kind, F &&query) {
+    /// Runs `query` (one Embree call of `rays` rays: 1, or a packet's active ones), counting them and its time
+    /// when the timer is on.
+    template <class F> static void run(Query kind, F &&query, uint64_t rays = 1) {
         if (!enabled()) {
             query();
             return;
         }
         const uint64_t t0 = __rdtsc();
         query();
-        record(kind, __rdtsc() - t0);
+        record(kind, __rdtsc() - t0, rays);
     }
 
 private:
-    /// Adds one query of `ticks` time-stamp counter ticks to the calling thread's accumulator.
-    static void record(Query kind, uint64_t ticks);
+    /// Adds `rays` queries of `ticks` time-stamp counter ticks in all to the calling thread's accumulator.
+    static void record(Query kind, uint64_t ticks, uint64_t rays);
 
     static inline std::atomic<bool> on_{false};
 };

@@ -26,10 +26,14 @@ FrameResult renderFrame(Accel &accel, int frame, const RenderSettings &settings,
     accel.setFrame(float(frame));
     const Emitters emitters(accel);
     NoCounters none;
-    return renderImage(accel, frameCamera(accel.scene(), frame, settings), frame, settings, progress, none,
-                       [&](const ShadingPoint &first, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) {
-                           return radianceAt(accel, emitters, settings.pt, first, true, rng, rays);
-                       });
+    const Camera camera = frameCamera(accel.scene(), frame, settings);
+    if (settings.pt.batching == PathBatching::Waves)
+        return renderImageBatched(accel, camera, frame, settings, progress, none, [&](SampleBatch &batch, RayCounters &rays, NoCounters &, Color3f *L) {
+            radianceBatch(accel, emitters, settings.pt, batch, L, rays);
+        });
+    return renderImage(accel, camera, frame, settings, progress, none, [&](const ShadingPoint &first, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) {
+        return radianceAt(accel, emitters, settings.pt, first, true, rng, rays);
+    });
 }
 
 } // namespace trc

@@ -8,6 +8,8 @@
 #include "core/util/rng.h"
 #include "core/util/stats.h"
 
+#include <vector>
+
 namespace trc {
 
 struct ShadingPoint {
@@ -52,5 +54,17 @@ inline float areaToSolidAngle(float pdfArea, float dist2, float cosLight) { retu
 /// against one BSDF sample when `mis`, plus every point and spot light (a spot's
 /// through its falloff, docs/algorithms.md §8.5, none where that is 0); a shadow ray each.
 Color3f directLight(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, int lightSamples, PCG32 &rng, RayCounters &rays);
+
+/// One light sample of directLight before its shadow ray: what it adds when `shadow` is unblocked.
+struct LightCandidate {
+    Color3f value;
+    Ray shadow;
+};
+
+/// Appends directLight's light samples at sp that can add anything, in the order directLight sums them, drawing the
+/// same numbers from rng: directLight is the sum of the values whose shadow rays are unblocked. The batched path
+/// tracer traces the shadow rays of many points together (docs/algorithms.md §8.6).
+void directLightCandidates(const Accel &accel, const Emitters &emitters, const ShadingPoint &sp, bool mis, int lightSamples, PCG32 &rng,
+                           std::vector<LightCandidate> &out);
 
 } // namespace trc

@@ -1,7 +1,12 @@
 #include "core/render/accel.h"
 #include "brdf/material_table.h"
+#include "core/util/rng.h"
+#include "core/util/sampling.h"
+#include "tests/support/test_util.h"
 
 #include <catch2/catch.hpp>
+
+#include <vector>
 
 using namespace trc;
 
@@ -88,4 +93,78 @@ TEST_CASE("self-intersection offsets work at every scene scale", "[accel]") {
         CHECK(escapes == 200);
         CHECK(throughs == 200);
     }
+}
+
+namespace {
+
+/// Random rays in the scene's bounds (origins uniform inside, directions uniform), and segments between two random
+/// points of them, as `trc bench pt`'s raw Embree rays.
+std::vector<Ray> randomRays(const Accel &accel, size_t n, bool segments, uint64_t seed) {
+    PCG32 rng(seed, 3);
+    const Eigen::AlignedBox3f box = accel.bounds();
+    auto point = [&] {
+        const Vector3f u(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+        return Point3f(box.min() + u.cwiseProduct(box.sizes()));
+    };
+    std::vector<Ray> rays;
+    for (size_t i = 0; i < n; ++i) {
+        const Point3f o = point();
+        if (segments) rays.emplace_back(o, point() - o, 1.0f);
+        else rays.emplace_back(o, squareToUniformSphere(Point2f(rng.nextFloat(), rng.nextFloat())));
+    }
+    return rays;
+}
+
+/// Packets of `width` find, for every ray, the hit (object, primitive, distance, point, normals, uv) a single-ray
+/// query finds, and the same occlusion; n is no multiple of 16, so every width ends on a partial packet.
+void checkPacketsAgainstSingleRays(Accel &accel, int width) {
+    accel.setPacketWidth(width);
+    const size_t n = 1003;
+    const std::vector<Ray> rays = randomRays(accel, n, false, 11), segments = randomRays(accel, n, true, 12);
+    std::vector<Hit> hits(n);
+    std::vector<uint8_t> found(n), blocked(n);
+    accel.intersect(rays.data(), n, hits.data(), found.data());
+    accel.occluded(segments.data(), n, sizeof(Ray), blocked.data());
+    const float scale = accel.sceneScale();
+    size_t hitCount = 0, blockedCount = 0;
+    for (size_t i = 0; i < n; ++i) {
+        Hit single;
+        const bool f = accel.intersect(rays[i], single);
+        REQUIRE(bool(found[i]) == f);
+        CHECK(bool(blocked[i]) == accel.occluded(segments[i]));
+        blockedCount += blocked[i];
+        if (!f) continue;
+        ++hitCount;
+        CHECK(hits[i].object == single.object);
+        CHECK(hits[i].prim == single.prim);
+        CHECK(std::abs(hits[i].t - single.t) <= 1e-5f * scale);
+        CHECK((hits[i].p - single.p).norm() <= 1e-5f * scale);
+        CHECK((hits[i].ns - single.ns).norm() <= 1e-5f);
+        CHECK((hits[i].uv - single.uv).norm() <= 1e-5f);
+    }
+    // Both outcomes occur, or the comparison would say little.
+    CHECK(hitCount > n / 4);
+    CHECK(blockedCount > 10);
+    CHECK(blockedCount < n);
+}
+
+} // namespace
+
+TEST_CASE("packets of 4, 8 and 16 rays find the hits and occlusions single rays find", "[accel][packets]") {
+    // A static scene (one flat BVH), an animated one at a frame between keys (instances, spheres) and flythrough's
+    // meshes.
+    for (const char *file : {"scenes/cornell-box.json", "scenes/glossy-spheres.json", "scenes/flythrough.json"}) {
+        INFO(file);
+        const Scene scene = loadScene(test::sourcePath(file));
+        Accel accel(scene);
+        accel.setFrame(7.5f);
+        CHECK((accel.packetWidth() == 4 || accel.packetWidth() == 8 || accel.packetWidth() == 16));
+        for (int width : {4, 8, 16}) {
+            INFO("width " << width);
+            checkPacketsAgainstSingleRays(accel, width);
+        }
+    }
+    const Scene scene = parseScene(kScene, "accel.json");
+    Accel accel(scene);
+    CHECK_THROWS_AS(accel.setPacketWidth(2), std::invalid_argument);
 }

@@ -99,3 +99,39 @@ TEST_CASE("emitters show their radiance from the front only", "[render]") {
     CHECK((front.at(20, 15) == Color3f(2, 3, 4)).all());
     CHECK((back.at(20, 15) == 0.0f).all());
 }
+
+TEST_CASE("pt in waves of packets agrees with pt one path at a time on every shipped scene", "[render][packets]") {
+    // The same samples, drawn in the same order from each sample's generator, and the same hits (Embree's packet and
+    // single-ray kernels may round a placed instance differently): every pixel agrees to float rounding. Frame 7 has
+    // every animated object between keys; 12 spp at 3 bounces reaches Russian roulette (rrDepth 2 here).
+    std::vector<std::string> files;
+    for (const char *s : {"cornell-box", "diffuse-room", "flythrough", "ghosting", "glossy-spheres", "moving-light", "sliding-sphere"})
+        files.push_back(test::sourcePath(std::string("scenes/") + s + ".json"));
+    for (const char *s : {"glossy-slide", "textured-slide", "textured-orbit"}) files.push_back(test::sourcePath(std::string("scenes/gltf/") + s + ".gltf"));
+    for (const std::string &file : files) {
+        INFO(file);
+        const Scene scene = loadScene(file);
+        Accel accel(scene);
+        RenderSettings rs = test::smallSettings(24, 20, 12, 3, 5);
+        rs.pt.rrDepth = 2;
+        const FrameResult waves = renderFrame(accel, 7, rs, nullptr);
+        rs.pt.batching = PathBatching::Single;
+        const FrameResult single = renderFrame(accel, 7, rs, nullptr);
+        CHECK(waves.rays.camera == single.rays.camera);
+        CHECK(waves.rays.shadow == single.rays.shadow);
+        CHECK(waves.rays.indirect == single.rays.indirect);
+        size_t identical = 0, aovsDiffer = 0;
+        double worst = 0.0, sum = 0.0;
+        for (size_t i = 0; i < waves.image.pixels.size(); ++i) {
+            const Color3f a = waves.image.pixels[i], b = single.image.pixels[i];
+            identical += (a == b).all();
+            aovsDiffer += !(waves.albedo.pixels[i] == single.albedo.pixels[i]).all() || !(waves.material.pixels[i] == single.material.pixels[i]).all();
+            sum += double(luminance(b));
+            worst = std::max(worst, double((a - b).abs().maxCoeff() / (b.abs().maxCoeff() + 1e-3f)));
+        }
+        CHECK(sum > 0.0); // the frame is lit
+        CHECK(worst <= 1e-5); // measured: at most 2.1e-6 (moving-light), most scenes bit-identical
+        CHECK(aovsDiffer == 0);
+        INFO(identical << " of " << waves.image.pixels.size() << " pixels identical");
+    }
+}

@@ -297,3 +297,31 @@ TEST_CASE("a normal map tilts the shading normal in the frame of the u tangent, 
     REQUIRE(a2.intersect(Ray(Point3f(0.5f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
     CHECK(makeShadingPoint(flat, hit, Vector3f(0, 0, 1)).frame.n.isApprox(Normal3f(0, 0, 1), 1e-5f));
 }
+
+TEST_CASE("packets of rays pass the same cut-out holes single rays pass", "[texture][cutout][packets]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("holes.png"), test::pngBytes(2, 2, 4, {255, 255, 255, 255, 255, 255, 255, 0, 255, 255, 255, 0, 255, 255, 255, 255}));
+    const Scene s = loadScene(
+        test::writeFile(dir.file("c.json"), quadScene({{"type", "diffuse"}, {"cutout", {{"texture", "holes.png"}, {"filter", "nearest"}, {"wrap", "clamp"}}}})));
+    Accel accel(s);
+    // A 10 x 10 grid of rays down through the unit quad, none on a texel edge: two of its four texels are holes.
+    std::vector<Ray> rays;
+    for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 10; ++j) rays.emplace_back(Point3f((float(i) + 0.5f) / 10.0f, (float(j) + 0.5f) / 10.0f, 1.0f), Vector3f(0, 0, -1), 2.0f);
+    for (int width : {4, 8, 16}) {
+        INFO("width " << width);
+        accel.setPacketWidth(width);
+        std::vector<Hit> hits(rays.size());
+        std::vector<uint8_t> found(rays.size()), blocked(rays.size());
+        accel.intersect(rays.data(), rays.size(), hits.data(), found.data());
+        accel.occluded(rays.data(), rays.size(), sizeof(Ray), blocked.data());
+        size_t holes = 0;
+        for (size_t k = 0; k < rays.size(); ++k) {
+            Hit hit;
+            CHECK(bool(found[k]) == accel.intersect(rays[k], hit));
+            CHECK(bool(blocked[k]) == accel.occluded(rays[k]));
+            holes += !found[k];
+        }
+        CHECK(holes == 50); // the grid's rays over the two hole texels: 2 x 5 x 5
+    }
+}

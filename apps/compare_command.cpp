@@ -315,7 +315,7 @@ int compareCommand(const std::vector<std::string> &argv) {
     const int refSpp = parseInt(args.get("ref-spp").value_or("1024"), "trc compare: --ref-spp", 1, 1 << 20);
     const std::string cacheDir = args.get("ref-cache").value_or("out/reference-cache");
     if (cacheDir.empty()) throw InputError("trc compare: --ref-cache: empty directory name");
-    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    printSceneMessages(scene);
 
     const Timer start;
     const RenderThreads threads(job.threads);

@@ -7,7 +7,8 @@
 // Phong::exponent), so MTL and glTF materials come out as trc's own types. A textured material's
 // parameters (brdf/textured_material.h) become texture entries naming linear float OpenEXR files written
 // beside the scene, DIR/textures/NAME.exr, with the factor as "scale" and the sampler's wrap and filter;
-// meshes with texture coordinates get `vt` lines.
+// meshes with texture coordinates get `vt` lines, through the texture transform their material's textures share
+// (glTF's KHR_texture_transform) where they share one, else the entries keep their "uv_transform".
 #include "apps/cli/commands.h"
 #include "apps/cli/options.h"
 #include "apps/render/render_options.h"
@@ -41,7 +42,7 @@ namespace {
 const CommandSpec &exportSpec() {
     static const CommandSpec spec = [] {
         CommandSpec s{"export",
-                      "SCENE --out DIR [--frame F] [--fps F] [--camera NAME]",
+                      "SCENE --out DIR [--frame F] [--fps F] [--camera NAME] [--default-camera] [--default-light]",
                       "Writes frame F of a scene (trc JSON or glTF) as a one-frame trc JSON scene:\n"
                       "DIR/scene.json and one OBJ per object and material, DIR/meshes/NAME.obj, in world\n"
                       "space at frame F (spheres stay spheres, with their world centre and radius, or with\n"
@@ -52,7 +53,7 @@ const CommandSpec &exportSpec() {
                       "frame F (up to float rounding: the geometry is placed before the BVH is built).",
                       {{"out", "DIR", "", "output directory (required)"}, {"frame", "F", "0", "the frame to export"}},
                       1};
-        for (const char *name : {"fps", "camera"}) s.options.push_back(optionSpec(renderOption(name)));
+        for (const char *name : kSceneLoadOptions) s.options.push_back(optionSpec(renderOption(name)));
         return s;
     }();
     return spec;
@@ -97,11 +98,9 @@ struct TextureFiles {
 nlohmann::json parameterJson(const SurfaceParameter &p, bool colour, const std::string &stem, TextureFiles &files) {
     const nlohmann::json factor = colour ? vec(p.factor) : nlohmann::json(p.factor[0]);
     if (!p.texture) return factor;
-    return {{"texture", files.add(p.texture.get(), stem)},
-            {"scale", factor},
-            {"encoding", textureEncodingNames().name(TextureEncoding::Linear)},
-            {"wrap", {textureWrapNames().name(p.sampler.wrapS), textureWrapNames().name(p.sampler.wrapT)}},
-            {"filter", textureFilterNames().name(p.sampler.filter)}};
+    nlohmann::json j = {{"texture", files.add(p.texture.get(), stem)}, {"scale", factor}, {"encoding", textureEncodingNames().name(TextureEncoding::Linear)}};
+    writeSamplerJson(p.sampler, j);
+    return j;
 }
 
 /// A textured material (brdf/textured_material.h) as a trc JSON "materials" entry of its model's type.
@@ -119,11 +118,10 @@ nlohmann::json texturedJson(const TexturedLobes &l, const std::string &name, Tex
     return {{"type", "diffuse"}, {"albedo", param(l.diffuse, "albedo", true)}};
 }
 
-/// A texture entry naming the EXR file of `t` (linear) with the sampler's wrap and filter, plus `extra`'s keys.
+/// A texture entry naming the EXR file of `t` (linear) with the sampler's wrap, filter and transform, plus `extra`'s keys.
 nlohmann::json textureEntryJson(const Texture &t, const TextureSampler &s, const std::string &stem, TextureFiles &files, nlohmann::json extra) {
     extra["texture"] = files.add(&t, stem);
-    extra["wrap"] = {textureWrapNames().name(s.wrapS), textureWrapNames().name(s.wrapT)};
-    extra["filter"] = textureFilterNames().name(s.filter);
+    writeSamplerJson(s, extra);
     return extra;
 }
 
@@ -159,10 +157,37 @@ nlohmann::json materialBsdfJson(const Material &m, const std::string &name, Text
     throw InputError("trc export: material '" + m.name + "' (type " + m.type + ") has no trc JSON form to export");
 }
 
-/// A material as a trc JSON "materials" entry, from what its BSDF holds (its textures join `files`).
-nlohmann::json materialJson(const Material &m, const std::string &name, TextureFiles &files) {
+/// The samplers of every texture a material reads.
+std::vector<TextureSampler> materialSamplers(const Material &m) {
+    std::vector<TextureSampler> out;
+    if (m.emission) out.push_back(m.emissionSampler);
+    if (auto *t = dynamic_cast<const TexturedMaterial *>(m.textured.get()))
+        for (const SurfaceParameter *p : {&t->lobes().diffuse, &t->lobes().specular, &t->lobes().lobe})
+            if (p->texture) out.push_back(p->sampler);
+    if (m.cutout && m.cutout->texture) out.push_back(m.cutout->sampler);
+    if (m.normalMap) out.push_back(m.normalMap->sampler);
+    return out;
+}
+
+/// The texture coordinate transform every texture of `m` shares (KHR_texture_transform, docs/algorithms.md §7.8), or
+/// none where they have none or differ: a shared one is written into the meshes' `vt` instead of the texture entries,
+/// so that tools/mitsuba_scene.py (whose bitmaps have no such key) reads the scene.
+std::optional<UvTransform> sharedUvTransform(const Material &m) {
+    const std::vector<TextureSampler> samplers = materialSamplers(m);
+    if (samplers.empty() || !samplers.front().transform) return std::nullopt;
+    for (const TextureSampler &s : samplers)
+        if (s.transform != samplers.front().transform) return std::nullopt;
+    return samplers.front().transform;
+}
+
+/// A material as a trc JSON "materials" entry, from what its BSDF holds (its textures join `files`); with
+/// uvBaked its texture entries leave out their (shared) transform, which the meshes' texture coordinates carry.
+nlohmann::json materialJson(const Material &m, const std::string &name, TextureFiles &files, bool uvBaked) {
     nlohmann::json j = materialBsdfJson(m, name, files);
     surfaceJson(m, name, files, j);
+    if (uvBaked)
+        for (auto &entry : j)
+            if (entry.is_object()) entry.erase("uv_transform");
     return j;
 }
 
@@ -173,8 +198,9 @@ void appendf(std::string &out, const char *fmt, float a, float b, float c, const
 }
 
 /// The triangles of `mesh` whose material is `material`, placed by `world`, as OBJ text
-/// (positions with 9 significant digits, which round-trip a float; normals when the mesh has them).
-std::string objText(const TriangleMesh &mesh, int material, const Similarity &world, const std::string &comment) {
+/// (positions with 9 significant digits, which round-trip a float; normals when the mesh has them; texture coordinates
+/// mapped by uvMap where given).
+std::string objText(const TriangleMesh &mesh, int material, const Similarity &world, const std::optional<UvTransform> &uvMap, const std::string &comment) {
     std::vector<int> remap(mesh.positions.size(), -1);
     std::vector<int> used;
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -203,7 +229,7 @@ std::string objText(const TriangleMesh &mesh, int material, const Similarity &wo
     if (uvs)
         for (int v : used) {
             // OBJ's v grows upward, trc's downward (docs/algorithms.md §7.8): the OBJ loader reads 1 - v back.
-            const Point2f uv = mesh.uvs[size_t(v)];
+            const Point2f uv = uvMap ? uvMap->apply(mesh.uvs[size_t(v)]) : mesh.uvs[size_t(v)];
             char buf[64];
             const int n = std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", double(uv.x()), double(1.0f - uv.y()));
             out.append(buf, size_t(n));
@@ -229,7 +255,7 @@ int exportCommand(const std::vector<std::string> &argv) {
     const auto outArg = args.get("out");
     if (!outArg || outArg->empty()) throw InputError("trc export: --out DIR is required");
     const Scene scene = loadScene(args.positionals[0], sceneOptions(args));
-    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    printSceneMessages(scene);
     const int frame = args.has("frame") ? parseInt(*args.get("frame"), "trc export: --frame", 0, scene.frames - 1) : 0;
     const float t = float(frame);
 
@@ -238,9 +264,14 @@ int exportCommand(const std::vector<std::string> &argv) {
     std::vector<std::string> materialName(scene.materials.size());
     std::set<std::string> usedMaterials;
     TextureFiles textureFiles;
+    // A material's shared texture transform goes into its meshes' vt, unless a sphere (whose uv trc computes) uses it.
+    std::vector<std::optional<UvTransform>> uvMap(scene.materials.size());
+    for (size_t i = 0; i < scene.materials.size(); ++i) uvMap[i] = sharedUvTransform(scene.materials[i]);
+    for (const Object &o : scene.objects)
+        if (o.isSphere) uvMap[size_t(o.material)].reset();
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         materialName[i] = unique(scene.materials[i].name, usedMaterials, "#");
-        materials[materialName[i]] = materialJson(scene.materials[i], materialName[i], textureFiles);
+        materials[materialName[i]] = materialJson(scene.materials[i], materialName[i], textureFiles, uvMap[i].has_value());
     }
     struct MeshFile {
         std::string path, text;
@@ -273,7 +304,7 @@ int exportCommand(const std::vector<std::string> &argv) {
         for (int m : mats) {
             const std::string name = unique(mats.size() == 1 ? o.name : o.name + "/" + scene.materials[size_t(m)].name, usedNames, "#");
             const std::string stem = unique(safeStem(name), usedStems, "_");
-            meshFiles.push_back({"meshes/" + stem + ".obj", objText(o.mesh, m, world, "trc export: " + scene.path + " frame " + std::to_string(frame) + ", object " + name)});
+            meshFiles.push_back({"meshes/" + stem + ".obj", objText(o.mesh, m, world, uvMap[size_t(m)], "trc export: " + scene.path + " frame " + std::to_string(frame) + ", object " + name)});
             objects.push_back({{"name", name}, {"mesh", meshFiles.back().path}, {"material", materialName[size_t(m)]}});
         }
     }

@@ -21,7 +21,7 @@ static const char *const kPlanOptions[] = {"sh-order", "sh-tolerance", "sh-order
 static const CommandSpec &infoSpec() {
     static const CommandSpec spec = [] {
         CommandSpec s{"info",
-                      "SCENE.json|SCENE.gltf|SCENE.glb [--json] [--fps F] [--camera NAME] [--sh-order N] [--sh-tolerance T] [--sh-order-policy " + shOrderPolicyNames().list("|") + "]",
+                      "SCENE.json|SCENE.gltf|SCENE.glb [--json] [--fps F] [--camera NAME] [--default-camera] [--default-light] [--sh-order N] [--sh-tolerance T] [--sh-order-policy " + shOrderPolicyNames().list("|") + "]",
                       "Describes a scene: objects, materials, lights, frames, the effects it calls for\n"
                       "(glossy materials, what moves, emitters), and the cache plan: per material,\n"
                       "irradiance records, radiance records of the lowest SH order within the band-limit\n"
@@ -122,7 +122,7 @@ int infoCommand(const std::vector<std::string> &argv) {
     const ParsedArgs args = parseArgs(infoSpec(), argv);
     if (printHelpIfAsked(infoSpec(), args)) return 0;
     const Scene scene = loadScene(args.positionals[0], sceneOptions(args, "trc info"));
-    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    printSceneMessages(scene);
     RenderJob job;
     for (const char *name : kPlanOptions)
         if (auto t = commandLineText(args, name, "trc info")) renderOption(name).value.parse(*t, scene, job);

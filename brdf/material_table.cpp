@@ -23,7 +23,7 @@ SurfaceParameter readParameter(const JsonReader &m, const char *key, const Color
         p.factor = colour ? v->color() : Color3f::Constant(v->positive());
         return p;
     }
-    v->expectObject({"texture", "scale", "encoding", "wrap", "filter"});
+    v->expectObject({"texture", "scale", "encoding", "wrap", "filter", "uv_transform"});
     const TextureEntry t = readTextureEntry(*v, colour, textures);
     p.factor = t.scale;
     p.texture = t.texture;

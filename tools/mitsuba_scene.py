@@ -416,6 +416,9 @@ FILTERS = {"bilinear": "bilinear", "nearest": "nearest"}  # trc's filter -> Mits
 
 def check_texture_entry(entry, where, extra=()):
     """Refuse a texture entry trc would refuse or Mitsuba's bitmap cannot hold (one wrap mode for both axes)."""
+    if "uv_transform" in entry:
+        raise InputError(f"{where}.uv_transform: a texture transform of its own has no Mitsuba twin here (trc export writes one that every "
+                         "texture of a material shares into its meshes' vt instead)")
     unknown = sorted(set(entry) - {"texture", "scale", "encoding", "wrap", "filter", *extra})
     if unknown:
         raise InputError(f"{where}.{unknown[0]}: unknown key")

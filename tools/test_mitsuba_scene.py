@@ -33,7 +33,7 @@ Checks, each with trc and with Mitsuba (tiny renders, a few seconds in all):
               and filter, colour and scalar, sRGB and linear PNG decoding, a one-texel-high
               texture; a direct-lit render of textured quads (JSON quad, OBJ with vt) and a
               turned textured Phong sphere: the top-left quadrant red in both, trc and Mitsuba
-              within 5% on 95% of 4x4 blocks (128 spp); bad texture entries (wrap [s, t] with s != t,
+              within 5% on 95% of 4x4 blocks (128 spp); bad texture entries (wrap [s, t] with s != t, a uv_transform,
               a missing or corrupt file): exit 2, one line; --xml writes the textures as
               EXR files and renders the same.
   emitters    textured emitters seen directly (a quad red at its uv origin in both, a turned
@@ -381,6 +381,7 @@ def check_texture_errors(out):
     with open(os.path.join(out, "corrupt.png"), "wb") as f:
         f.write(b"\x89PNG\r\n\x1a\nnot really")
     cases = {"wrap [repeat, clamp]": (dict(scene["materials"]["q"]["albedo"], wrap=["repeat", "clamp"]), "materials.q.albedo.wrap"),
+             "uv_transform": (dict(scene["materials"]["q"]["albedo"], uv_transform=[[0, 1, 0], [-1, 0, 1]]), "materials.q.albedo.uv_transform"),
              "missing file": ({"texture": "nope.png"}, "nope.png"),
              "corrupt file": ({"texture": "corrupt.png"}, "corrupt.png")}
     for label, (entry, needle) in cases.items():

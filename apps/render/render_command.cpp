@@ -243,7 +243,7 @@ int renderCommand(const std::vector<std::string> &argv) {
     const RenderJob job = resolveRenderJob(scene, args);
     const Effects effects = analyzeEffects(scene);
     const RenderMode mode = concreteMode(job.mode, effects);
-    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    printSceneMessages(scene);
 
     const CheckpointHeader header{TRC_VERSION, scene.contentHash, job.resultSettings()};
     std::optional<RecordsFile> recordsIn = recordsInput(job, scene, header);

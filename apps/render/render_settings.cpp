@@ -4,6 +4,7 @@
 #include "core/util/error.h"
 
 #include <algorithm>
+#include <iostream>
 
 namespace trc {
 
@@ -85,7 +86,12 @@ SceneOptions sceneOptions(const ParsedArgs &args, const char *command) {
     const Scene none;
     for (const char *name : kSceneLoadOptions)
         if (auto t = commandLineText(args, name, command)) renderOption(name).value.parse(*t, none, job);
-    return SceneOptions{job.fps, job.camera};
+    return SceneOptions{job.fps, job.camera, job.defaultCamera, job.defaultLight};
+}
+
+void printSceneMessages(const Scene &scene) {
+    for (const std::string &w : scene.warnings) std::cerr << "trc: warning: " << w << "\n";
+    for (const std::string &n : scene.notes) std::cerr << "trc: note: " << n << "\n";
 }
 
 RenderJob resolveRenderJob(const Scene &scene, const ParsedArgs &args) {

@@ -32,6 +32,8 @@ struct RenderJob {
     bool dryRun = false;      ///< print what the job is (JSON) and render nothing
     double fps = 24.0;        ///< glTF scenes: the rate their animations are sampled at (SceneOptions::fps)
     std::string camera;       ///< glTF scenes: the camera by name, empty = the first perspective one
+    bool defaultCamera = false; ///< glTF scenes: frame the bounds where the file has no perspective camera
+    bool defaultLight = false;  ///< glTF scenes: add a point light where the file has no light and no emitter
 
     /// stats.json's "settings": every option the table gives a key there, with the threads the job runs on.
     nlohmann::json toJson(int effectiveThreads) const;
@@ -42,11 +44,15 @@ struct RenderJob {
 /// trc render's command line: the option table's (apps/render/render_options.h).
 const CommandSpec &renderCommandSpec();
 
-/// The render options that loading a scene takes (glTF animations: --fps, --camera): trc info and compare take them too.
-inline const char *const kSceneLoadOptions[] = {"fps", "camera"};
+/// The render options that loading a scene takes (glTF: --fps, --camera, --default-camera, --default-light): trc info,
+/// compare and export take them too.
+inline const char *const kSceneLoadOptions[] = {"fps", "camera", "default-camera", "default-light"};
 
 /// What loading the scene takes from the command line (kSceneLoadOptions), read before the scene is; errors name command.
 SceneOptions sceneOptions(const ParsedArgs &args, const char *command = "trc render");
+
+/// The scene's warnings ("trc: warning: ...") and notes ("trc: note: ...") on stderr, one line each.
+void printSceneMessages(const Scene &scene);
 
 /// Resolves and validates every setting; throws InputError naming the option
 /// ("trc render: --spp: ...") or the scene key ("scene.json: render.spp: ...").

@@ -65,7 +65,31 @@ int wrapIndex(int i, int n, TextureWrap wrap) {
 
 } // namespace
 
-Texel Texture::sample(const Point2f &uv, const TextureSampler &s) const {
+UvTransform UvTransform::fromOffsetRotationScale(const Vector2f &offset, float rotation, const Vector2f &scale) {
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    UvTransform t;
+    // KHR_texture_transform: uv' = T R S uv with R = [cos sin; -sin cos] in glTF's v-down uv (KhronosGroup/glTF#1563); docs/algorithms.md §7.8.
+    t.linear << c * scale.x(), s * scale.y(), -s * scale.x(), c * scale.y();
+    t.offset = offset;
+    return t;
+}
+
+UvTransform UvTransform::inverse() const {
+    UvTransform t;
+    t.linear = linear.inverse();
+    t.offset = -(t.linear * offset);
+    return t;
+}
+
+UvTransform UvTransform::after(const UvTransform &first) const {
+    UvTransform t;
+    t.linear = linear * first.linear;
+    t.offset = linear * first.offset + offset;
+    return t;
+}
+
+Texel Texture::sample(const Point2f &uvIn, const TextureSampler &s) const {
+    const Point2f uv = s.transform ? s.transform->apply(uvIn) : uvIn;
     const float u = reduceCoordinate(uv.x(), s.wrapS) * float(width_), v = reduceCoordinate(uv.y(), s.wrapT) * float(height_);
     if (s.filter == TextureFilter::Nearest)
         return texel(wrapIndex(int(std::floor(u)), width_, s.wrapS), wrapIndex(int(std::floor(v)), height_, s.wrapT));

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,28 @@ enum class TextureFilter : uint8_t { Bilinear, Nearest };
 /// How 8/16-bit colour channels decode: sRGB transfer or plain value / max; alpha is always linear.
 enum class TextureEncoding : uint8_t { Srgb, Linear };
 
-/// The wrap mode of each axis (S along u, T along v) and the filter of a lookup.
+/// An affine map of texture coordinates, uv' = linear uv + offset, applied before a lookup (glTF's
+/// KHR_texture_transform; docs/algorithms.md §7.8).
+struct UvTransform {
+    Eigen::Matrix2f linear = Eigen::Matrix2f::Identity();
+    Vector2f offset = Vector2f::Zero();
+
+    /// KHR_texture_transform's T(offset) R(rotation) S(scale), rotation in radians.
+    static UvTransform fromOffsetRotationScale(const Vector2f &offset, float rotation, const Vector2f &scale);
+    Point2f apply(const Point2f &uv) const { return linear * uv + offset; }
+    /// The map back (linear must be invertible).
+    UvTransform inverse() const;
+    /// This map after `first`: uv -> apply(first.apply(uv)).
+    UvTransform after(const UvTransform &first) const;
+    bool operator==(const UvTransform &o) const { return linear == o.linear && offset == o.offset; }
+    bool operator!=(const UvTransform &o) const { return !(*this == o); }
+};
+
+/// The wrap mode of each axis (S along u, T along v), the filter of a lookup and the map of its coordinates.
 struct TextureSampler {
     TextureWrap wrapS = TextureWrap::Repeat, wrapT = TextureWrap::Repeat;
     TextureFilter filter = TextureFilter::Bilinear;
+    std::optional<UvTransform> transform; ///< applied to uv before wrapping; none: uv as given
 };
 
 /// Linear RGBA.
@@ -46,7 +65,8 @@ public:
 
     /// Filtered value at texture coordinates uv, glTF's convention: u grows to the right, v downward,
     /// (0,0) is the top-left corner of the image (so texel (x,y)'s centre is ((x+0.5)/w, (y+0.5)/h)).
-    /// A non-finite coordinate reads as 0 (the left or top edge), then wraps as any other.
+    /// A non-finite coordinate reads as 0 (the left or top edge), then wraps as any other. The sampler's transform,
+    /// if any, maps uv first.
     Texel sample(const Point2f &uv, const TextureSampler &s = {}) const;
 
     /// Per-channel minimum over all texels.

@@ -245,9 +245,11 @@ void Accel::fillHit(const RTCRayHit &rh, const Ray &ray, Hit &hit) const {
     hit.ng = (pl.rotation * (p1 - p0).cross(p2 - p0)).normalized();
     hit.ns = hit.ng;
     hit.uv = m.uvAt(hit.prim, u, v);
-    if (!m.uvs.empty() && scene_.materials[size_t(m.triangleMaterial[hit.prim])].normalMap) {
-        // dp/du of the triangle: solve [e1 e2] = [dpdu dpdv] [d1 d2] (docs/algorithms.md §7.8).
-        const Point2f d1 = m.uvs[tri[1]] - m.uvs[tri[0]], d2 = m.uvs[tri[2]] - m.uvs[tri[0]];
+    if (const auto &normalMap = scene_.materials[size_t(m.triangleMaterial[hit.prim])].normalMap; !m.uvs.empty() && normalMap) {
+        // dp/du of the triangle: solve [e1 e2] = [dpdu dpdv] [d1 d2] (docs/algorithms.md §7.8), u the normal map's
+        // transformed coordinate where its sampler maps uv (the tangent follows the image's u axis).
+        const Eigen::Matrix2f uvMap = normalMap->sampler.transform ? normalMap->sampler.transform->linear : Eigen::Matrix2f::Identity();
+        const Point2f d1 = uvMap * (m.uvs[tri[1]] - m.uvs[tri[0]]), d2 = uvMap * (m.uvs[tri[2]] - m.uvs[tri[0]]);
         const float det = d1.x() * d2.y() - d1.y() * d2.x();
         if (std::abs(det) > 1e-12f) hit.dpdu = pl.linear * (((p1 - p0) * d2.y() - (p2 - p0) * d1.y()) / det);
     }

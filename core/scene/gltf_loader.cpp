@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -190,7 +191,7 @@ tinygltf::FsCallbacks readerCallbacks(const DataUris &uris) {
     return fs;
 }
 
-const char *const kSupportedRequired[] = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
+const char *const kSupportedRequired[] = {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform"};
 
 /// What tinygltf would otherwise report without a JSON path, or not at all: syntax, required extensions, buffers.
 /// Returns a .gltf file's base64 data URIs decoded (DataUris).
@@ -206,7 +207,7 @@ DataUris precheck(const Container &c, const std::string &path, const Failer &fai
             bool known = false;
             for (const char *k : kSupportedRequired) known = known || name == k;
             if (!known)
-                fail(idx("/extensionsRequired", i), "extension '" + name + "' is required but not supported (trc reads KHR_lights_punctual and KHR_materials_emissive_strength)");
+                fail(idx("/extensionsRequired", i), "extension '" + name + "' is required but not supported (trc reads KHR_lights_punctual, KHR_materials_emissive_strength and KHR_texture_transform)");
         }
     }
     if (!j.contains("asset") || !j["asset"].is_object() || !j["asset"].contains("version")) fail("/asset/version", "missing (a glTF 2.0 file has one)");
@@ -657,10 +658,119 @@ struct Loader {
         return it->second;
     }
 
-    /// Warns once per slot that trc reads only texture coordinate set 0, and that texture transforms are ignored.
-    void checkTextureInfo(int texCoord, const tinygltf::ExtensionMap &ext, const std::string &at) {
-        if (texCoord != 0) out.warnings.push_back(fail.file + ": " + at + ": texCoord " + std::to_string(texCoord) + " read as 0 (trc reads TEXCOORD_0 only)");
-        if (ext.count("KHR_texture_transform")) out.warnings.push_back(fail.file + ": " + at + ": KHR_texture_transform ignored");
+    /// One texture slot of a material (a textureInfo): its texture, the texture coordinate set it reads and its
+    /// KHR_texture_transform (none where the extension is absent or the identity).
+    struct TextureSlot {
+        std::string at;           ///< the textureInfo's JSON path
+        int index = -1;           ///< the texture
+        int texCoord = 0;         ///< TEXCOORD_n
+        std::string texCoordPath; ///< the JSON path that names the set
+        std::optional<UvTransform> transform;
+    };
+
+    /// The number at `key` of the object `v` (JSON path `at`), `def` where absent.
+    double extensionNumber(const tinygltf::Value &v, const char *key, double def, const std::string &at) const {
+        if (!v.Has(key)) return def;
+        const tinygltf::Value &x = v.Get(key);
+        if (!x.IsNumber() || !std::isfinite(x.GetNumberAsDouble())) fail(at + "/" + key, "expected a finite number");
+        return x.GetNumberAsDouble();
+    }
+
+    /// The two numbers at `key` of the object `v` (JSON path `at`), `def` where absent.
+    Vector2f extensionPair(const tinygltf::Value &v, const char *key, const Vector2f &def, const std::string &at) const {
+        if (!v.Has(key)) return def;
+        const tinygltf::Value &x = v.Get(key);
+        if (!x.IsArray() || x.ArrayLen() != 2) fail(at + "/" + key, "expected an array of two numbers");
+        Vector2f out;
+        for (int i = 0; i < 2; ++i) {
+            const tinygltf::Value &c = x.Get(i);
+            if (!c.IsNumber() || !std::isfinite(c.GetNumberAsDouble())) fail(at + "/" + key + "/" + std::to_string(i), "expected a finite number");
+            out[i] = float(c.GetNumberAsDouble());
+        }
+        return out;
+    }
+
+    /// A textureInfo's set and its KHR_texture_transform: offset, rotation (radians), scale (non-zero) and a texCoord
+    /// that overrides the textureInfo's (docs/algorithms.md §7.8).
+    template <class Info> TextureSlot slotOf(const Info &info, const std::string &at) const {
+        TextureSlot slot{at, info.index, info.texCoord, at + "/texCoord", std::nullopt};
+        if (info.texCoord < 0) fail(slot.texCoordPath, "expected an integer >= 0 (got " + std::to_string(info.texCoord) + ")");
+        auto ext = info.extensions.find("KHR_texture_transform");
+        if (ext == info.extensions.end()) return slot;
+        const std::string tat = at + "/extensions/KHR_texture_transform";
+        const tinygltf::Value &v = ext->second;
+        if (!v.IsObject()) fail(tat, "expected an object");
+        const Vector2f offset = extensionPair(v, "offset", Vector2f::Zero(), tat), scale = extensionPair(v, "scale", Vector2f::Ones(), tat);
+        const float rotation = float(extensionNumber(v, "rotation", 0.0, tat));
+        if (!(scale.x() != 0.0f && scale.y() != 0.0f)) fail(tat + "/scale", "components must be non-zero (a zero scale maps the surface to one line of texels)");
+        if (v.Has("texCoord")) {
+            const tinygltf::Value &t = v.Get("texCoord");
+            slot.texCoordPath = tat + "/texCoord";
+            if (!t.IsInt() || t.GetNumberAsInt() < 0) fail(slot.texCoordPath, "expected an integer >= 0");
+            slot.texCoord = t.GetNumberAsInt();
+        }
+        if (offset != Vector2f::Zero() || rotation != 0.0f || scale != Vector2f::Ones()) slot.transform = UvTransform::fromOffsetRotationScale(offset, rotation, scale);
+        return slot;
+    }
+
+    TextureSlot baseColorSlot(int gi) const {
+        return slotOf(m.materials[size_t(gi)].pbrMetallicRoughness.baseColorTexture, idx("/materials", size_t(gi)) + "/pbrMetallicRoughness/baseColorTexture");
+    }
+    TextureSlot metallicRoughnessSlot(int gi) const {
+        return slotOf(m.materials[size_t(gi)].pbrMetallicRoughness.metallicRoughnessTexture,
+                      idx("/materials", size_t(gi)) + "/pbrMetallicRoughness/metallicRoughnessTexture");
+    }
+    TextureSlot emissiveSlot(int gi) const { return slotOf(m.materials[size_t(gi)].emissiveTexture, idx("/materials", size_t(gi)) + "/emissiveTexture"); }
+    TextureSlot normalSlot(int gi) const { return slotOf(m.materials[size_t(gi)].normalTexture, idx("/materials", size_t(gi)) + "/normalTexture"); }
+
+    /// The decoded texture of `slot` and its sampler, with the slot's transform.
+    std::shared_ptr<const Texture> slotTexture(const TextureSlot &slot, TextureEncoding encoding, TextureSampler &sampler) {
+        std::shared_ptr<const Texture> t = texture(slot.index, encoding, slot.at, sampler);
+        sampler.transform = slot.transform;
+        return t;
+    }
+
+    /// The textured slots trc reads of glTF material gi made into `made`, the base colour's first.
+    std::vector<TextureSlot> readSlots(int gi, const Material &made) const {
+        std::vector<TextureSlot> slots;
+        const bool emitter = made.isEmitter();
+        auto add = [&](const TextureSlot &s, bool read) {
+            if (s.index >= 0 && read) slots.push_back(s);
+        };
+        add(baseColorSlot(gi), !emitter || (made.cutout && made.cutout->texture)); // an emitter reads it for its cut-out only
+        add(metallicRoughnessSlot(gi), !emitter);
+        add(emissiveSlot(gi), emitter);
+        add(normalSlot(gi), !emitter);
+        return slots;
+    }
+
+    /// The slot's key ("baseColorTexture" ...).
+    static std::string slotName(const TextureSlot &s) { return s.at.substr(s.at.find_last_of('/') + 1); }
+
+    std::vector<int> uvSetOf; // per glTF material: the TEXCOORD_n its primitives read (-1: not decided yet)
+
+    /// The texture coordinate set the primitives of glTF material gi (made into `made`) read: the one its textured slots
+    /// name, or where they differ the base colour's (the first slot's), with one warning naming the material.
+    int uvSetFor(int gi, const Material &made) {
+        if (gi < 0) return 0;
+        if (uvSetOf.empty()) uvSetOf.assign(m.materials.size(), -1);
+        int &set = uvSetOf[size_t(gi)];
+        if (set >= 0) return set;
+        const std::vector<TextureSlot> slots = readSlots(gi, made);
+        set = slots.empty() ? 0 : slots.front().texCoord;
+        std::string sets;
+        for (const TextureSlot &s : slots) sets += (sets.empty() ? "" : ", ") + slotName(s) + " " + std::to_string(s.texCoord);
+        if (std::any_of(slots.begin(), slots.end(), [&](const TextureSlot &s) { return s.texCoord != set; }))
+            out.warnings.push_back(fail.file + ": " + idx("/materials", size_t(gi)) + " ('" + made.name + "'): its textures name different texture coordinate sets (" +
+                                   sets + "): all read TEXCOORD_" + std::to_string(set) + ", the " + slotName(slots.front()) + "'s (trc keeps one set per primitive)");
+        return set;
+    }
+
+    /// The JSON path that names material gi's set `set` (for a primitive lacking TEXCOORD_set).
+    std::string uvSetPath(int gi, const Material &made, int set) const {
+        for (const TextureSlot &s : readSlots(gi, made))
+            if (s.texCoord == set) return s.texCoordPath;
+        return idx("/materials", size_t(gi));
     }
 
     /// The metallic-roughness model's diffuse, specular and alpha at each texel (docs/algorithms.md §7.6, §7.8), registered
@@ -672,19 +782,25 @@ struct Loader {
         const std::string at = idx("/materials", size_t(gi)) + "/pbrMetallicRoughness";
         TextureSampler baseSampler, mrSampler;
         std::shared_ptr<const Texture> baseTex, mrTex;
-        if (pbr.baseColorTexture.index >= 0) {
-            checkTextureInfo(pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions, at + "/baseColorTexture");
-            baseTex = texture(pbr.baseColorTexture.index, TextureEncoding::Srgb, at + "/baseColorTexture", baseSampler);
-        }
-        if (pbr.metallicRoughnessTexture.index >= 0) {
-            checkTextureInfo(pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions, at + "/metallicRoughnessTexture");
-            mrTex = texture(pbr.metallicRoughnessTexture.index, TextureEncoding::Linear, at + "/metallicRoughnessTexture", mrSampler);
-        }
+        const TextureSlot baseSlot = baseColorSlot(gi), mrSlot = metallicRoughnessSlot(gi);
+        if (pbr.baseColorTexture.index >= 0) baseTex = slotTexture(baseSlot, TextureEncoding::Srgb, baseSampler);
+        if (pbr.metallicRoughnessTexture.index >= 0) mrTex = slotTexture(mrSlot, TextureEncoding::Linear, mrSampler);
         const int w = std::max(baseTex ? baseTex->width() : 1, mrTex ? mrTex->width() : 1);
         const int h = std::max(baseTex ? baseTex->height() : 1, mrTex ? mrTex->height() : 1);
-        const TextureSampler sampler = baseTex ? baseSampler : mrSampler;
+        const TextureSampler sampler = baseTex ? baseSampler : mrSampler; // the baked textures': the lead slot's wrap, filter and transform
         if (baseTex && mrTex && (baseSampler.wrapS != mrSampler.wrapS || baseSampler.wrapT != mrSampler.wrapT || baseSampler.filter != mrSampler.filter))
             out.warnings.push_back(fail.file + ": " + at + ": the base colour and metallic-roughness textures' samplers differ; both read with the base colour's");
+        // Texel centres of the lead slot's image: each texture is read where the same surface point maps it, the other slot
+        // through its transform after the inverse of the lead's (the identity where the two agree: then exact as before).
+        baseSampler.transform.reset();
+        if (baseTex && mrTex && baseSlot.transform != mrSlot.transform) {
+            const UvTransform identity;
+            mrSampler.transform = mrSlot.transform.value_or(identity).after(baseSlot.transform.value_or(identity).inverse());
+            out.warnings.push_back(fail.file + ": " + at + ": the base colour and metallic-roughness textures' KHR_texture_transform differ: metallic-roughness is "
+                                   "baked at the base colour's texels through the two transforms (exact while the base colour's transformed coordinates stay in [0, 1])");
+        } else {
+            mrSampler.transform.reset();
+        }
         std::vector<Texel> diffuse, specular, alpha;
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
@@ -708,10 +824,8 @@ struct Loader {
         const std::string key = "#gltf" + idx("/materials", size_t(gi));
         auto entry = [&](const char *name, std::vector<Texel> &texels) {
             textures.add(key + "/" + name, std::make_shared<const Texture>(w, h, std::move(texels)));
-            j[name] = {{"texture", key + "/" + name},
-                       {"encoding", "linear"},
-                       {"wrap", {textureWrapNames().name(sampler.wrapS), textureWrapNames().name(sampler.wrapT)}},
-                       {"filter", textureFilterNames().name(sampler.filter)}};
+            j[name] = {{"texture", key + "/" + name}, {"encoding", "linear"}};
+            writeSamplerJson(sampler, j[name]);
         };
         entry("diffuse", diffuse);
         entry("specular", specular);
@@ -720,14 +834,11 @@ struct Loader {
 
     /// An emissive texture (sRGB) scaling the emitter's radiance, registered as "#gltf/materials/N/emission" and named in `j`.
     void emissionTexture(int gi, nlohmann::json &j) {
-        const tinygltf::TextureInfo &info = m.materials[size_t(gi)].emissiveTexture;
-        const std::string at = idx("/materials", size_t(gi)) + "/emissiveTexture";
-        checkTextureInfo(info.texCoord, info.extensions, at);
         TextureSampler sampler;
         const std::string key = "#gltf" + idx("/materials", size_t(gi)) + "/emission";
-        textures.add(key, texture(info.index, TextureEncoding::Srgb, at, sampler));
-        j["radiance"] = {{"texture", key}, {"scale", j["radiance"]}, {"wrap", {textureWrapNames().name(sampler.wrapS), textureWrapNames().name(sampler.wrapT)}},
-                         {"filter", textureFilterNames().name(sampler.filter)}};
+        textures.add(key, slotTexture(emissiveSlot(gi), TextureEncoding::Srgb, sampler));
+        j["radiance"] = {{"texture", key}, {"scale", j["radiance"]}};
+        writeSamplerJson(sampler, j["radiance"]);
     }
 
     /// glTF's alpha mode as a cut-out: MASK removes the surface where base colour alpha (factor times texture) is
@@ -741,20 +852,17 @@ struct Loader {
         Cutout c;
         c.factor = float(alphaFactor);
         c.cutoff = float(g.alphaCutoff);
-        const tinygltf::TextureInfo &base = g.pbrMetallicRoughness.baseColorTexture;
-        if (base.index >= 0) c.texture = texture(base.index, TextureEncoding::Srgb, at + "/pbrMetallicRoughness/baseColorTexture", c.sampler);
+        if (g.pbrMetallicRoughness.baseColorTexture.index >= 0) c.texture = slotTexture(baseColorSlot(gi), TextureEncoding::Srgb, c.sampler);
         return c;
     }
 
     /// glTF's normalTexture (linear) with its scale; tangents come from the texture coordinates (docs/algorithms.md §7.8).
     NormalMap normalMapOf(int gi) {
-        const tinygltf::NormalTextureInfo &info = m.materials[size_t(gi)].normalTexture;
-        const std::string at = idx("/materials", size_t(gi)) + "/normalTexture";
-        checkTextureInfo(info.texCoord, info.extensions, at);
+        const TextureSlot slot = normalSlot(gi);
         NormalMap n;
-        n.texture = texture(info.index, TextureEncoding::Linear, at, n.sampler);
-        n.scale = float(info.scale);
-        if (!std::isfinite(n.scale)) fail(at + "/scale", "expected a finite number");
+        n.texture = slotTexture(slot, TextureEncoding::Linear, n.sampler);
+        n.scale = float(m.materials[size_t(gi)].normalTexture.scale);
+        if (!std::isfinite(n.scale)) fail(slot.at + "/scale", "expected a finite number");
         return n;
     }
 
@@ -865,13 +973,18 @@ struct Loader {
                 if (part.n.size() != part.p.size())
                     fail(pat + "/attributes/NORMAL", std::to_string(part.n.size() / 3) + " normals for " + std::to_string(nv) + " positions");
             }
-            auto tex = prim.attributes.find("TEXCOORD_0");
+            part.material = materialFor(prim.material, pat + "/material");
+            const Material &made = out.materials[size_t(part.material)];
+            const int set = uvSetFor(prim.material, made);
+            const std::string texcoord = "TEXCOORD_" + std::to_string(set), tat = pat + "/attributes/" + texcoord;
+            auto tex = prim.attributes.find(texcoord);
+            if (tex == prim.attributes.end() && set > 0)
+                fail(uvSetPath(prim.material, made, set), "names " + texcoord + ", which " + pat + "/attributes does not have");
             if (tex != prim.attributes.end()) {
-                part.uv = floats(tex->second, pat + "/attributes/TEXCOORD_0", TINYGLTF_TYPE_VEC2, true);
-                if (part.uv.size() / 2 != nv)
-                    fail(pat + "/attributes/TEXCOORD_0", std::to_string(part.uv.size() / 2) + " texture coordinates for " + std::to_string(nv) + " positions");
+                part.uv = floats(tex->second, tat, TINYGLTF_TYPE_VEC2, true);
+                if (part.uv.size() / 2 != nv) fail(tat, std::to_string(part.uv.size() / 2) + " texture coordinates for " + std::to_string(nv) + " positions");
                 for (float x : part.uv)
-                    if (!std::isfinite(x)) fail(idx("/accessors", size_t(tex->second)), "a texture coordinate is not finite (" + pat + "/attributes/TEXCOORD_0)");
+                    if (!std::isfinite(x)) fail(idx("/accessors", size_t(tex->second)), "a texture coordinate is not finite (" + tat + ")");
             }
             anyUvs = anyUvs || !part.uv.empty();
             anyNormals = anyNormals || !part.n.empty();
@@ -889,7 +1002,6 @@ struct Loader {
             if (part.idx.size() % 3 != 0)
                 fail(prim.indices >= 0 ? idx("/accessors", size_t(prim.indices)) + "/count" : pat + "/attributes/POSITION",
                      std::to_string(part.idx.size()) + " vertices do not make whole triangles");
-            part.material = materialFor(prim.material, pat + "/material");
             parts.push_back(std::move(part));
         }
         if (anyNormals && !allNormals)
@@ -904,7 +1016,7 @@ struct Loader {
                     // A zero normal in the file stays zero: the renderer then uses the geometric one.
                     tm.normals.push_back(n.norm() > 0.0 ? Normal3f(n.normalized().cast<float>()) : Normal3f(Normal3f::Zero()));
                 }
-                // A primitive without TEXCOORD_0 in a mesh with some reads (0, 0): its textures show their first texel.
+                // A primitive without its TEXCOORD_n (n = 0) in a mesh with some reads (0, 0): its textures show their first texel.
                 if (anyUvs) tm.uvs.push_back(part.uv.empty() ? Point2f(Point2f::Zero()) : Point2f(part.uv[2 * v], part.uv[2 * v + 1]));
             }
             for (size_t t = 0; t + 2 < part.idx.size(); t += 3) {
@@ -1070,6 +1182,59 @@ struct Loader {
         out.lights.push_back(p);
     }
 
+    // ---- Default camera and light (docs/scene-format.md, "glTF")
+
+    /// The centre and the bounding sphere's radius of the box around every vertex at frame 0.
+    std::pair<Vector3f, float> frameZeroBounds() const {
+        Eigen::AlignedBox3f box;
+        for (const Object &o : out.objects) {
+            const Similarity at = o.track.eval(0.0f);
+            for (const Point3f &p : o.mesh.positions) box.extend(at.point(p));
+        }
+        if (box.isEmpty()) fail("/nodes", "the scene has no mesh for a default camera or light to frame");
+        return {box.center(), 0.5f * box.diagonal().norm()};
+    }
+
+    static constexpr float kDefaultFovDegrees = 45.0f;
+
+    /// The default camera's eye: on +Z from the bounds' centre, where a 45 degree field of view holds the bounding sphere,
+    /// d = r / sin(fov / 2) (docs/scene-format.md, "glTF").
+    Vector3f defaultEye(const Vector3f &centre, float radius) const {
+        return centre + Vector3f(0.0f, 0.0f, std::max(radius, 1e-6f) / std::sin(0.5f * degToRad(kDefaultFovDegrees)));
+    }
+
+    std::string vec3Text(const Vector3f &v) const {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", double(v.x()), double(v.y()), double(v.z()));
+        return buf;
+    }
+
+    void addDefaultCamera() {
+        const auto [centre, radius] = frameZeroBounds();
+        CameraKey key;
+        key.frame = 0.0f;
+        key.eye = defaultEye(centre, radius);
+        key.target = centre;
+        key.up = Vector3f::UnitY();
+        out.camera.keys = {key};
+        out.width = out.height = 256; // square: the horizontal field of view is the vertical one
+        out.fov = kDefaultFovDegrees;
+        out.hasCamera = true;
+        out.notes.push_back(fail.file + ": no perspective camera: added one at " + vec3Text(key.eye) + " looking down -Z at the bounds' centre " +
+                            vec3Text(centre) + ", 45 degree field of view (--default-camera)");
+    }
+
+    void addDefaultLight() {
+        const auto [centre, radius] = frameZeroBounds();
+        PointLight p;
+        p.position = defaultEye(centre, radius);
+        // Irradiance 1 at the bounds' centre, I = d^2 (about the shipped scenes' 0.2 - 0.35 at their camera targets).
+        p.intensity = Color3f::Constant((p.position - centre).squaredNorm());
+        out.lights.push_back(p);
+        out.notes.push_back(fail.file + ": no light and no emitter: added a white point light of " + std::to_string(p.intensity[0]) + " W/sr at " +
+                            vec3Text(p.position) + ", the default camera's eye (--default-light)");
+    }
+
     // ---- Camera
 
     bool cameraKey(int n, int f, CameraKey &key) const {
@@ -1144,10 +1309,13 @@ struct Loader {
         const int cam = pickCamera();
         if (cam >= 0) readCamera(cam);
         else if (!options.camera.empty()) fail("/cameras", "no camera or camera node named '" + options.camera + "' in the scene");
-        else if (requireCamera) fail("/cameras", "the scene has no perspective camera (trc needs one to render a glTF file)");
+        else if (requireCamera && options.defaultCamera) addDefaultCamera();
+        else if (requireCamera) fail("/cameras", "the scene has no perspective camera (trc needs one to render a glTF file; --default-camera frames its bounds)");
         // Only a file that is the whole scene can be unlit: as an object of a JSON scene the scene's lights light it.
-        if (requireCamera && out.lights.empty() && std::none_of(out.materials.begin(), out.materials.end(), [](const Material &x) { return x.isEmitter(); }))
-            out.warnings.push_back(fail.file + ": the scene has no point or spot light and no emissive material: it renders black");
+        const bool unlit = out.lights.empty() && std::none_of(out.materials.begin(), out.materials.end(), [](const Material &x) { return x.isEmitter(); });
+        if (requireCamera && unlit && options.defaultLight) addDefaultLight();
+        else if (requireCamera && unlit)
+            out.warnings.push_back(fail.file + ": the scene has no point or spot light and no emissive material: it renders black (--default-light adds one)");
         if (out.skippedDegenerateTriangles > 0)
             out.warnings.push_back(fail.file + ": skipped " + std::to_string(out.skippedDegenerateTriangles) + " degenerate triangles");
     }
@@ -1211,6 +1379,7 @@ Scene gltfScene(const std::string &bytes, const std::string &path, const Materia
     scene.objects = std::move(g.objects);
     scene.lights = std::move(g.lights);
     scene.warnings = std::move(g.warnings);
+    scene.notes = std::move(g.notes);
     scene.skippedDegenerateTriangles = g.skippedDegenerateTriangles;
     scene.contentHash = g.contentHash;
     return scene;

@@ -127,7 +127,7 @@ void readCamera(const JsonReader &cam, Scene &scene) {
 
 /// A material's "normal_map": a texture entry (linear) with "scale" (docs/scene-format.md).
 NormalMap readNormalMap(const JsonReader &v, TextureLibrary &textures) {
-    v.expectObject({"texture", "scale", "wrap", "filter"});
+    v.expectObject({"texture", "scale", "wrap", "filter", "uv_transform"});
     nlohmann::json entry = v.json(); // its "scale" is the map's, any number (glTF's), not a texture's factor
     entry.erase("scale");
     const TextureEntry e = readTextureEntry(JsonReader(entry, v.file(), v.path()), false, textures);
@@ -145,7 +145,7 @@ Cutout readCutout(const JsonReader &c, TextureLibrary &textures) {
         out.factor = c.number();
         return out;
     }
-    c.expectObject({"texture", "scale", "cutoff", "wrap", "filter"});
+    c.expectObject({"texture", "scale", "cutoff", "wrap", "filter", "uv_transform"});
     const TextureEntry e = readTextureEntry(c, false, textures);
     out.texture = e.texture;
     out.sampler = e.sampler;

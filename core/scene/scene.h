@@ -116,6 +116,7 @@ struct Scene {
     nlohmann::json renderDefaults = nlohmann::json::object(); ///< the optional "render" block
     size_t skippedDegenerateTriangles = 0;
     std::vector<std::string> warnings; ///< one line each, for stderr
+    std::vector<std::string> notes;    ///< what a loader added that the file lacks (a default camera or light), one line each
     /// Hash of the scene file's text and of every OBJ and MTL file it reads (core/util/content_hash.h): checkpoints refuse another.
     uint64_t contentHash = 0;
 
@@ -128,6 +129,8 @@ struct MaterialFactory;
 struct SceneOptions {
     double fps = 24.0;       ///< glTF animations are sampled at this rate: frame f is time t0 + f / fps
     std::string camera;      ///< a glTF scene's camera by name (camera or node); empty: the first perspective one
+    bool defaultCamera = false; ///< a glTF scene without a perspective camera gets one framing its bounds (docs/scene-format.md, "glTF")
+    bool defaultLight = false;  ///< a glTF scene without lights and emitters gets one point light (docs/scene-format.md, "glTF")
 };
 
 /// Reads and validates a scene, making its materials with `materials` (brdf/material_table.h

@@ -4,6 +4,7 @@
 #include "core/util/json_reader.h"
 
 #include <cctype>
+#include <cmath>
 
 namespace trc {
 
@@ -44,7 +45,29 @@ template <class E> E readSetting(const JsonReader &t, const char *key, const Enu
     return v ? names.parse(v->string(), v->file() + ": " + v->path()) : def;
 }
 
+/// A texture entry's "uv_transform": [[a, b, tx], [c, d, ty]], uv' = (a u + b v + tx, c u + d v + ty), its 2x2 part invertible.
+UvTransform readUvTransform(const JsonReader &t) {
+    if (!t.json().is_array() || t.size() != 2) t.fail("expected two rows [[a, b, tx], [c, d, ty]]");
+    UvTransform x;
+    for (size_t r = 0; r < 2; ++r) {
+        const JsonReader row = t[r];
+        if (!row.json().is_array() || row.size() != 3) row.fail("expected a row of three numbers");
+        x.linear(Eigen::Index(r), 0) = row[0].number();
+        x.linear(Eigen::Index(r), 1) = row[1].number();
+        x.offset[Eigen::Index(r)] = row[2].number();
+    }
+    const float det = x.linear.determinant();
+    if (!(std::abs(det) > 0.0f) || !std::isfinite(det)) t.fail("the 2x2 part [[a, b], [c, d]] must be invertible and finite");
+    return x;
+}
+
 } // namespace
+
+void writeSamplerJson(const TextureSampler &s, nlohmann::json &entry) {
+    entry["wrap"] = {textureWrapNames().name(s.wrapS), textureWrapNames().name(s.wrapT)};
+    entry["filter"] = textureFilterNames().name(s.filter);
+    if (const auto &t = s.transform) entry["uv_transform"] = {{t->linear(0, 0), t->linear(0, 1), t->offset.x()}, {t->linear(1, 0), t->linear(1, 1), t->offset.y()}};
+}
 
 TextureEntry readTextureEntry(const JsonReader &v, bool colour, TextureLibrary &textures) {
     TextureEntry e;
@@ -58,6 +81,7 @@ TextureEntry readTextureEntry(const JsonReader &v, bool colour, TextureLibrary &
         e.sampler.wrapS = e.sampler.wrapT = readSetting(v, "wrap", textureWrapNames(), TextureWrap::Repeat);
     }
     e.sampler.filter = readSetting(v, "filter", textureFilterNames(), TextureFilter::Bilinear);
+    if (auto t = v.find("uv_transform")) e.sampler.transform = readUvTransform(*t);
     const JsonReader name = v.at("texture");
     const std::string n = name.string();
     if (auto enc = v.find("encoding"); enc && encoding == TextureEncoding::Srgb && isExrName(n))

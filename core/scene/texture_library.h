@@ -5,6 +5,8 @@
 #include "core/image/texture.h"
 #include "core/util/enum_names.h"
 
+#include <nlohmann/json.hpp>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -27,8 +29,12 @@ struct TextureEntry {
     Color3f scale = Color3f::Ones();
 };
 
+/// A sampler as the "wrap" ([s, t]), "filter" and, where it has a transform, "uv_transform" ([[a, b, tx], [c, d, ty]])
+/// keys of a texture entry (docs/scene-format.md, "Textures"), written into `entry`.
+void writeSamplerJson(const TextureSampler &s, nlohmann::json &entry);
+
 /// Reads the texture entry `v`: {"texture": file or key, "scale": number (or [r, g, b] when `colour`), "encoding"
-/// (default srgb for a colour, linear else), "wrap": mode or [s, t], "filter"}; the caller checks which keys `v` may
+/// (default srgb for a colour, linear else), "wrap": mode or [s, t], "filter", "uv_transform"}; the caller checks which keys `v` may
 /// hold. A relative file is read from the folder of v's file. InputError naming the file and the key.
 TextureEntry readTextureEntry(const JsonReader &v, bool colour, TextureLibrary &textures);
 

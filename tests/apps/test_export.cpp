@@ -14,6 +14,7 @@
 #include "core/render/accel.h"
 #include "core/render/shading.h"
 #include "core/scene/camera.h"
+#include "tests/support/gltf_builder.h"
 #include "tests/support/png_util.h"
 #include "tests/support/run_trc.h"
 #include "tests/support/test_util.h"
@@ -115,7 +116,63 @@ std::string texturedScene(const test::TempDir &dir) {
     return test::writeFile(dir.file("scene.json"), j.dump(1));
 }
 
+/// A glTF unit quad whose base colour and normal map are the same 4 x 4 texture, each with its textureInfo's extra keys
+/// (a KHR_texture_transform), seen by a camera and lit by a point light.
+std::string transformedGltf(const test::TempDir &dir, const nlohmann::json &baseInfo, const nlohmann::json &normalInfo, const std::string &name) {
+    std::vector<unsigned char> tiles;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) tiles.insert(tiles.end(), {(unsigned char)(40 + 60 * x), (unsigned char)(30 + 70 * y), (unsigned char)((x + y) % 2 ? 220 : 20)});
+    test::writeFile(dir.file("tiles.png"), test::pngBytes(4, 4, 3, tiles));
+    test::GltfBuilder g;
+    const int pos = g.vec3(test::unitQuad());
+    const int uv = g.accessor(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, test::kFloat, "VEC2", 4);
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    g.j["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}}}}});
+    g.node({{"name", "quad"}, {"mesh", 0}});
+    g.camera({0.5, 0.5, 1.2});
+    g.j["extensionsUsed"] = {"KHR_lights_punctual", "KHR_texture_transform"};
+    g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 2.0}}};
+    g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0.3, 0.6, 1.0}}});
+    g.j["images"] = {{{"uri", "tiles.png"}}};
+    g.j["textures"] = {{{"source", 0}}};
+    nlohmann::json base = baseInfo, normal = normalInfo;
+    base["index"] = normal["index"] = 0;
+    g.j["materials"] = {{{"name", "tiles"}, {"normalTexture", normal}, {"pbrMetallicRoughness", {{"metallicFactor", 0.3}, {"roughnessFactor", 0.5}, {"baseColorTexture", base}}}}};
+    return test::writeFile(dir.file(name), g.text());
+}
+
+nlohmann::json transformInfo(const nlohmann::json &t) { return {{"extensions", {{"KHR_texture_transform", t}}}}; }
+
 } // namespace
+
+TEST_CASE("trc export of glTF texture transforms: a shared one goes into vt, differing ones stay in the entries, pixels the same", "[cli][export][texture][transform]") {
+    test::TempDir dir;
+    const nlohmann::json t = {{"offset", {0.2, 0.1}}, {"rotation", 0.4}, {"scale", {2, 1.5}}};
+    const std::string shared = transformedGltf(dir, transformInfo(t), transformInfo(t), "shared.gltf");
+    const std::string differing = transformedGltf(dir, transformInfo(t), nlohmann::json::object(), "differing.gltf");
+    checkRoundTrip(shared, 0);
+    checkRoundTrip(differing, 0);
+
+    const std::string out = dir.file("export");
+    REQUIRE(test::runTrc(dir, "export " + shared + " --out " + out).status == 0);
+    const nlohmann::json j = nlohmann::json::parse(test::slurp(out + "/scene.json"));
+    INFO(j["materials"].dump(1));
+    CHECK(j["materials"].dump().find("uv_transform") == std::string::npos);
+    // The exported texture coordinates are uv' = T R S uv of the glTF's (0, 0), (1, 0), (1, 1), (0, 1).
+    const Scene a = loadScene(shared), b = loadScene(out + "/scene.json");
+    const UvTransform map = UvTransform::fromOffsetRotationScale(Vector2f(0.2f, 0.1f), 0.4f, Vector2f(2, 1.5f));
+    const TriangleMesh &ma = a.objects[0].mesh, &mb = b.objects[0].mesh;
+    REQUIRE(ma.triangles.size() == mb.triangles.size());
+    for (size_t tri = 0; tri < ma.triangles.size(); ++tri)
+        for (int k = 0; k < 3; ++k) CHECK((map.apply(ma.uvs[size_t(ma.triangles[tri][k])]) - mb.uvs[size_t(mb.triangles[tri][k])]).cwiseAbs().maxCoeff() <= 1e-6f);
+
+    const std::string out2 = dir.file("export2");
+    REQUIRE(test::runTrc(dir, "export " + differing + " --out " + out2).status == 0);
+    const nlohmann::json k = nlohmann::json::parse(test::slurp(out2 + "/scene.json"))["materials"]["tiles"];
+    INFO(k.dump(1));
+    CHECK(k["diffuse"].contains("uv_transform"));
+    CHECK_FALSE(k["normal_map"].contains("uv_transform"));
+}
 
 TEST_CASE("trc export of a textured scene with motion renders the same pt pixels", "[cli][export][texture]") {
     test::TempDir scenes;

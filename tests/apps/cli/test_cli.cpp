@@ -1,5 +1,7 @@
 // End-to-end checks of the trc executable: exit statuses, one-line errors,
 // no partial output, the output files and stats.json.
+#include "core/image/image.h"
+#include "tests/support/gltf_builder.h"
 #include "tests/support/run_trc.h"
 #include "tests/support/test_util.h"
 
@@ -183,6 +185,74 @@ TEST_CASE("trc render a glTF scene: --fps sets its frames, and bad glTF input is
         CHECK(bad.err.find(part) != std::string::npos);
         CHECK_FALSE(std::filesystem::exists(out));
     }
+}
+
+namespace {
+
+/// A glTF file of one unit quad facing +z with the default material: no camera, no light.
+std::string bareGltf(const test::TempDir &dir, const nlohmann::json &material = nullptr) {
+    test::GltfBuilder g;
+    const int pos = g.vec3(test::unitQuad());
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    g.node({{"name", "quad"}, {"mesh", g.mesh(pos, idx, -1, material.is_null() ? -1 : 0)}});
+    if (!material.is_null()) g.j["materials"] = {material};
+    return test::writeFile(dir.file(material.is_null() ? "bare.gltf" : "material.gltf"), g.text());
+}
+
+size_t count(const std::string &s, const std::string &part) {
+    size_t n = 0;
+    for (size_t at = s.find(part); at != std::string::npos; at = s.find(part, at + 1)) ++n;
+    return n;
+}
+
+} // namespace
+
+TEST_CASE("trc render --default-camera --default-light renders a glTF file with neither, one note each, and info, compare and export take them", "[cli][gltf]") {
+    test::TempDir dir;
+    const std::string scene = bareGltf(dir), never = dir.file("never");
+    const Run refused = runTrc(dir, "render " + scene + " --out " + never);
+    CHECK(refused.status == 2);
+    CHECK(lines(refused.err) == 1);
+    CHECK(refused.err.find("--default-camera") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(never));
+
+    const std::string flags = " --default-camera --default-light", out = dir.file("lit");
+    const Run r = runTrc(dir, "render " + scene + flags + " --mode pt --spp 2 --resolution 8x8 --bounces 1 --quiet --out " + out);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(count(r.err, "trc: note: ") == 2);
+    CHECK(count(r.err, "trc: warning: ") == 0);
+    const Image img = readExr(test::frameExr(out, 0));
+    double sum = 0.0;
+    for (const Color3f &p : img.pixels) sum += luminance(p);
+    CHECK(sum > 0.0);
+    const auto stats = nlohmann::json::parse(slurp(out + "/stats.json"));
+    CHECK(stats["settings"]["default_camera"] == true);
+    CHECK(stats["settings"]["default_light"] == true);
+
+    const Run info = runTrc(dir, "info --json " + scene + flags);
+    INFO(info.err);
+    CHECK(info.status == 0);
+    const Run compare = runTrc(dir, "compare " + scene + flags + " --resolution 8x8 --spp 1 --ref-spp 2 --bounces 1 --quiet --ref-cache " + dir.file("cache") +
+                                        " --out " + dir.file("cmp"));
+    INFO(compare.err);
+    CHECK(compare.status == 0);
+    const Run exported = runTrc(dir, "export " + scene + flags + " --out " + dir.file("exp"));
+    INFO(exported.err);
+    REQUIRE(exported.status == 0);
+    CHECK(nlohmann::json::parse(slurp(dir.file("exp") + "/scene.json"))["lights"].size() == 1);
+}
+
+TEST_CASE("bad KHR_texture_transform input is one line naming the JSON path, exit status 2, nothing written", "[cli][gltf][bad-input]") {
+    test::TempDir dir;
+    const nlohmann::json material = {
+        {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {1, 0}}}}}}}}}}};
+    const std::string scene = bareGltf(dir, material), out = dir.file("never");
+    const Run bad = runTrc(dir, "render " + scene + " --default-camera --default-light --out " + out);
+    CHECK(bad.status == 2);
+    CHECK(lines(bad.err) == 1);
+    CHECK(bad.err.find("material.gltf: /materials/0/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform/scale: ") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
 }
 
 TEST_CASE("trc info and trc compare sample a glTF scene's animation at --fps as trc render does", "[cli][gltf]") {

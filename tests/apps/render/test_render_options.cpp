@@ -29,7 +29,7 @@ TEST_CASE("render options: stats.json's settings, the checkpoint key and --help'
     CHECK(keysOf(settings) == std::set<std::string>{"mode", "spp", "bounces", "mis", "rr_depth", "light_samples", "frames", "resolution", "threads",
                                                     "seed", "noise", "exposure", "accuracy", "hemisphere", "min_spacing", "max_spacing", "weight",
                                                     "lookup_spread", "lookups", "sh_order", "sh_tolerance", "sh_order_policy", "temporal", "temporal_accuracy", "max_lifespan", "change_detection",
-                                                    "temporal_tau", "fps", "camera", "out", "quiet"});
+                                                    "temporal_tau", "fps", "camera", "default_camera", "default_light", "out", "quiet"});
     CHECK(settings["threads"] == 3);
     CHECK(settings["mode"] == "auto");
     CHECK(settings["max_lifespan"] == "auto"); // resolved per mode: maxLifespanFor

@@ -128,9 +128,9 @@ Texture distinct(int w, int h) {
     return Texture(w, h, t);
 }
 
-const TextureSampler kBilinear{}, kNearest{TextureWrap::Repeat, TextureWrap::Repeat, TextureFilter::Nearest};
+const TextureSampler kBilinear{}, kNearest{TextureWrap::Repeat, TextureWrap::Repeat, TextureFilter::Nearest, std::nullopt};
 
-TextureSampler with(TextureWrap w, TextureFilter f = TextureFilter::Bilinear) { return {w, w, f}; }
+TextureSampler with(TextureWrap w, TextureFilter f = TextureFilter::Bilinear) { return {w, w, f, std::nullopt}; }
 
 bool same(const Texel &a, const Texel &b) { return (a == b).all(); }
 
@@ -260,7 +260,7 @@ TEST_CASE("ClampToEdge holds the edge texels outside 0 to 1, each axis by its ow
         CHECK(same(t.sample({2.0f, -9.0f}, s), t.texel(3, 0)));
     }
     // wrapS clamps while wrapT repeats: v = 1 + 1/6 reads row 0 again.
-    const TextureSampler mixed{TextureWrap::ClampToEdge, TextureWrap::Repeat, TextureFilter::Nearest};
+    const TextureSampler mixed{TextureWrap::ClampToEdge, TextureWrap::Repeat, TextureFilter::Nearest, std::nullopt};
     CHECK(same(t.sample({5.0f, 1.0f + 1.0f / 6.0f}, mixed), t.texel(3, 0)));
 }
 
@@ -491,4 +491,45 @@ TEST_CASE("loadTexture reads an OpenEXR file's float texels as they are, in eith
     CHECK_THAT(inputErrorOf([&] { loadTexture(negative, TextureEncoding::Linear); }, negative), Contains("texel (2, 1)"));
     const std::string corrupt = test::writeFile(dir.file("corrupt.exr"), std::string("\x76\x2f\x31\x01", 4) + "garbage");
     CHECK_THAT(inputErrorOf([&] { loadTexture(corrupt, TextureEncoding::Linear); }, corrupt), Contains("cannot read OpenEXR image"));
+}
+
+TEST_CASE("KHR_texture_transform: a quarter turn sends u to -v, and the spec's example reads the image's lower left quadrant", "[texture][transform]") {
+    // The extension rotates the coordinates counter-clockwise in glTF's v-down uv: (1, 0) goes to (0, -1), (0, 1) to (1, 0).
+    const UvTransform quarter = UvTransform::fromOffsetRotationScale(Vector2f::Zero(), 0.5f * kPi, Vector2f::Ones());
+    CHECK(quarter.apply({1, 0}).isApprox(Point2f(0, -1), 1e-6f));
+    CHECK((quarter.apply({0, 1}) - Point2f(1, 0)).norm() < 1e-6f);
+    // Its README's example, offset (0, 1), rotation pi/2, scale 0.5: "only the lower left quadrant of the source image".
+    const UvTransform example = UvTransform::fromOffsetRotationScale(Vector2f(0, 1), 0.5f * kPi, Vector2f::Constant(0.5f));
+    const Point2f corners[] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for (const Point2f &c : corners) {
+        const Point2f t = example.apply(c);
+        INFO("(" << c.x() << ", " << c.y() << ") -> (" << t.x() << ", " << t.y() << ")");
+        CHECK(t.x() >= -1e-6f);
+        CHECK(t.x() <= 0.5f + 1e-6f);
+        CHECK(t.y() >= 0.5f - 1e-6f);
+        CHECK(t.y() <= 1.0f + 1e-6f);
+    }
+    // Scale before rotation before offset: (1, 0) scaled to (2, 0), turned to (0, -2), moved to (0.25, -1.75).
+    const UvTransform trs = UvTransform::fromOffsetRotationScale(Vector2f(0.25f, 0.25f), 0.5f * kPi, Vector2f(2, 3));
+    CHECK(trs.apply({1, 0}).isApprox(Point2f(0.25f, -1.75f), 1e-6f));
+    CHECK(trs.apply({0, 1}).isApprox(Point2f(3.25f, 0.25f), 1e-6f));
+    // The inverse undoes it and `after` composes in order.
+    const Point2f p(0.3f, 0.7f);
+    CHECK(trs.inverse().apply(trs.apply(p)).isApprox(p, 1e-5f));
+    CHECK(trs.after(quarter).apply(p).isApprox(trs.apply(quarter.apply(p)), 1e-5f));
+}
+
+TEST_CASE("a sampler's transform maps uv before the lookup: the texel its transformed coordinates fall in", "[texture][transform]") {
+    const Texture t = distinct(2, 2);
+    TextureSampler s = kNearest;
+    // Offset (0.5, 0): (0.25, 0.25) reads at (0.75, 0.25), texel (1, 0).
+    s.transform = UvTransform::fromOffsetRotationScale(Vector2f(0.5f, 0), 0.0f, Vector2f::Ones());
+    CHECK(same(t.sample({0.25f, 0.25f}, s), t.texel(1, 0)));
+    // Offset (0, 1) after a quarter turn: uv' = (v, 1 - u); (0.25, 0.25) reads at (0.25, 0.75), texel (0, 1).
+    s.transform = UvTransform::fromOffsetRotationScale(Vector2f(0, 1), 0.5f * kPi, Vector2f::Ones());
+    CHECK(same(t.sample({0.25f, 0.25f}, s), t.texel(0, 1)));
+    CHECK(same(t.sample({0.75f, 0.25f}, s), t.texel(0, 0)));
+    CHECK(same(t.sample({0.75f, 0.75f}, s), t.texel(1, 0)));
+    // No transform: the texel under uv itself.
+    CHECK(same(t.sample({0.75f, 0.25f}, kNearest), t.texel(1, 0)));
 }

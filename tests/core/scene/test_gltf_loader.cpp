@@ -8,7 +8,9 @@
 #include "brdf/material_table.h"
 #include "core/scene/gltf_loader.h"
 #include "core/scene/scene.h"
+#include "core/scene/camera.h"
 #include "tests/support/gltf_builder.h"
+#include "tests/support/render_util.h"
 #include "tests/support/test_util.h"
 
 #include <catch2/catch.hpp>
@@ -481,6 +483,96 @@ TEST_CASE("glTF: an unlit file warns that it renders black as a scene, not as an
     CHECK(lit.warnings.empty());
 }
 
+namespace {
+
+/// Two quads apart (one scaled and moved by its node), a point light, no camera; `light`: keep the light.
+GltfBuilder cameralessFile(bool light) {
+    GltfBuilder g;
+    const int pos = g.vec3(test::unitQuad());
+    const int idx = g.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, test::kU16, "SCALAR", 6);
+    const int mesh = g.mesh(pos, idx);
+    g.node({{"name", "a"}, {"mesh", mesh}, {"translation", {-3, 1, 0.5}}});
+    g.node({{"name", "b"}, {"mesh", mesh}, {"translation", {2, -1, -2}}, {"scale", {2, 3, 1}}});
+    if (light) {
+        g.j["extensionsUsed"] = {"KHR_lights_punctual"};
+        g.j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 1.0}}};
+        g.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0, 0, 4}}});
+    }
+    return g;
+}
+
+} // namespace
+
+TEST_CASE("glTF --default-camera: a file without a camera gets one looking down -Z that sees every corner of the bounds", "[gltf][default-camera]") {
+    test::TempDir dir;
+    SceneOptions options;
+    options.defaultCamera = true;
+    const Scene s = load(dir, cameralessFile(true), options);
+    REQUIRE(s.camera.keys.size() == 1);
+    const CameraKey &key = s.camera.keys[0];
+    CHECK((key.target - key.eye).normalized().isApprox(Vector3f(0, 0, -1), 1e-6f));
+    // The vertices by hand: quad a spans x -3..-2, y 1..2, z 0.5; quad b x 2..4, y -1..2, z -2.
+    const Vector3f lo(-3, -1, -2), hi(4, 2, 0.5);
+    const Camera cam = Camera::lookAt(key, s.fov, s.width, s.height);
+    for (int c = 0; c < 8; ++c) {
+        const Point3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+        float px = -1, py = -1;
+        REQUIRE(cam.project(p, px, py));
+        INFO("corner " << p.transpose() << " at pixel " << px << ", " << py);
+        CHECK(px >= 0.0f);
+        CHECK(px <= float(s.width));
+        CHECK(py >= 0.0f);
+        CHECK(py <= float(s.height));
+    }
+    // The target is the bounds' centre, and the bounding sphere (half the diagonal) just fits: its edge is near the image's.
+    CHECK(key.target.isApprox(0.5f * (lo + hi), 1e-5f));
+    const float r = 0.5f * (hi - lo).norm(), d = (key.eye - key.target).norm();
+    CHECK(r / std::sqrt(d * d - r * r) == Approx(std::tan(0.5 * s.fov * M_PI / 180.0)).epsilon(1e-4));
+    REQUIRE(s.notes.size() == 1);
+    CHECK(contains(s.notes[0], "s.gltf: no perspective camera: added one at"));
+    CHECK(s.lights.size() == 1); // the file's own light, nothing added
+
+    // A file with a camera keeps it, with the flag or without.
+    GltfBuilder withCamera = cameralessFile(true);
+    withCamera.camera({0, 0, 9});
+    const Scene kept = load(dir, withCamera, options, "cam.gltf");
+    REQUIRE(kept.camera.keys.size() == 1);
+    CHECK(kept.camera.keys[0].eye.isApprox(Vector3f(0, 0, 9)));
+    CHECK(kept.notes.empty());
+}
+
+TEST_CASE("glTF --default-light: a file without lights and emitters gets a point light that lights what the camera sees", "[gltf][default-light]") {
+    test::TempDir dir;
+    GltfBuilder g = cameralessFile(false);
+    g.camera({0, 0, 12});
+    const RenderSettings rs = test::smallSettings(16, 16, 4, 1);
+    auto imageLuminance = [&](const Scene &s) {
+        const Image img = test::renderPt(s, rs, 1);
+        double sum = 0.0;
+        for (const Color3f &p : img.pixels) sum += luminance(p);
+        return sum;
+    };
+    const Scene dark = load(dir, g, {}, "dark.gltf");
+    CHECK(dark.lights.empty());
+    CHECK(imageLuminance(dark) == 0.0);
+    SceneOptions options;
+    options.defaultLight = true;
+    const Scene lit = load(dir, g, options, "lit.gltf");
+    REQUIRE(lit.lights.size() == 1);
+    CHECK(lit.warnings.empty()); // no "renders black"
+    REQUIRE(lit.notes.size() == 1);
+    CHECK(contains(lit.notes[0], "lit.gltf: no light and no emitter: added a white point light"));
+    CHECK(lit.lights[0].position.z() > 0.5f); // in front of both quads, which face +z
+    CHECK(imageLuminance(lit) > 0.0);
+    // A file with a light keeps it alone.
+    GltfBuilder withLight = cameralessFile(true);
+    withLight.camera({0, 0, 12});
+    const Scene kept = load(dir, withLight, options, "kept.gltf");
+    REQUIRE(kept.lights.size() == 1);
+    CHECK(kept.lights[0].position.isApprox(Vector3f(0, 0, 4)));
+    CHECK(kept.notes.empty());
+}
+
 TEST_CASE("glTF: the shipped scene loads with a camera, an emitter, a light and motion", "[gltf]") {
     const Scene s = loadScene(test::sourcePath("scenes/gltf/glossy-slide.gltf"));
     CHECK(s.warnings.empty());
@@ -652,6 +744,7 @@ TEST_CASE("glTF bad input: no camera", "[gltf][bad-input]") {
     const std::string msg = errorFor(dir, g.text());
     CHECK(contains(msg, "/cameras"));
     CHECK(contains(msg, "no perspective camera"));
+    CHECK(contains(msg, "--default-camera"));
 }
 
 TEST_CASE("glTF bad input: a node reached twice", "[gltf][bad-input]") {

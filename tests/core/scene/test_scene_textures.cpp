@@ -64,6 +64,45 @@ test::GltfBuilder texturedQuad(const std::string &name) {
 
 Color3f srgb(int r, int g, int b) { return Color3f(srgbToLinear(r / 255.0f), srgbToLinear(g / 255.0f), srgbToLinear(b / 255.0f)); }
 
+/// A 2 x 2 RGB PNG of four colours: top left, top right, bottom left, bottom right.
+const unsigned char kFour[4][3] = {{200, 40, 10}, {20, 180, 60}, {30, 60, 200}, {240, 240, 240}};
+std::string fourTexelPng() {
+    std::vector<unsigned char> bytes;
+    for (const auto &c : kFour) bytes.insert(bytes.end(), c, c + 3);
+    return test::pngBytes(2, 2, 3, bytes);
+}
+Color3f four(int x, int y) {
+    const unsigned char *c = kFour[2 * y + x];
+    return srgb(c[0], c[1], c[2]);
+}
+
+/// The texturedQuad's glTF file with one nearest, clamped 2 x 2 texture (fourTexelPng) and material 0 = `material`.
+std::string fourTexelGltf(const test::TempDir &dir, test::GltfBuilder g, const nlohmann::json &material, const std::string &name) {
+    test::writeFile(dir.file("four.png"), fourTexelPng());
+    g.j["images"] = {{{"uri", "four.png"}}};
+    g.j["samplers"] = {{{"magFilter", 9728}, {"wrapS", 33071}, {"wrapT", 33071}}};
+    g.j["textures"] = {{{"source", 0}, {"sampler", 0}}};
+    g.j["materials"] = {material};
+    return test::writeFile(dir.file(name), g.text());
+}
+
+/// A dielectric (metallic 0) glTF material whose base colour is texture 0 with `textureInfo`'s extra keys.
+nlohmann::json baseColourMaterial(const nlohmann::json &textureInfo) {
+    nlohmann::json info = textureInfo;
+    info["index"] = 0;
+    return {{"pbrMetallicRoughness", {{"metallicFactor", 0}, {"roughnessFactor", 1}, {"baseColorTexture", info}}}};
+}
+
+nlohmann::json textureTransform(const nlohmann::json &t) { return {{"extensions", {{"KHR_texture_transform", t}}}}; }
+
+/// The GGX diffuse reflectance of the scene's first object at texture coordinates uv.
+Color3f diffuseAt(const Scene &s, const Point2f &uv) {
+    PointBsdf h;
+    const auto *ggx = dynamic_cast<const GGX *>(bsdfAt(s, uv, h));
+    REQUIRE(ggx);
+    return ggx->diffuseReflectance();
+}
+
 } // namespace
 
 TEST_CASE("a JSON material's texture entry: the texel's sRGB-decoded value times the scale, per point", "[texture][scene]") {
@@ -296,4 +335,153 @@ TEST_CASE("a normal map tilts the shading normal in the frame of the u tangent, 
     const Accel a2(flat);
     REQUIRE(a2.intersect(Ray(Point3f(0.5f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
     CHECK(makeShadingPoint(flat, hit, Vector3f(0, 0, 1)).frame.n.isApprox(Normal3f(0, 0, 1), 1e-5f));
+}
+
+TEST_CASE("glTF KHR_texture_transform: the base colour is the texel the hand-computed uv' = T R S uv falls in", "[texture][gltf][transform]") {
+    test::TempDir dir;
+    test::GltfBuilder g = texturedQuad("quad");
+    g.j["extensionsUsed"] = {"KHR_lights_punctual", "KHR_texture_transform"};
+    g.j["extensionsRequired"] = {"KHR_texture_transform"};
+    // A quarter turn after offset (0, 1): uv' = (v, 1 - u) (KhronosGroup/glTF#1563: counter-clockwise in v-down uv).
+    const double quarter = 1.5707963267948966;
+    const Scene s = loadScene(fourTexelGltf(dir, g, baseColourMaterial(textureTransform({{"offset", {0, 1}}, {"rotation", quarter}})), "r.gltf"));
+    // (0.25, 0.25) -> (0.25, 0.75): bottom left; (0.75, 0.25) -> (0.25, 0.25): top left; (0.75, 0.75) -> (0.75, 0.25): top right.
+    CHECK(diffuseAt(s, {0.25f, 0.25f}).isApprox(four(0, 1), 1e-4f));
+    CHECK(diffuseAt(s, {0.75f, 0.25f}).isApprox(four(0, 0), 1e-4f));
+    CHECK(diffuseAt(s, {0.75f, 0.75f}).isApprox(four(1, 0), 1e-4f));
+    CHECK(diffuseAt(s, {0.25f, 0.75f}).isApprox(four(1, 1), 1e-4f));
+    // Scale (0.5, 1) then offset (0.5, 0): u' = u / 2 + 1/2, so all of u reads the right column.
+    const Scene half = loadScene(fourTexelGltf(dir, g, baseColourMaterial(textureTransform({{"offset", {0.5, 0}}, {"scale", {0.5, 1}}})), "s.gltf"));
+    CHECK(diffuseAt(half, {0.1f, 0.25f}).isApprox(four(1, 0), 1e-4f));
+    CHECK(diffuseAt(half, {0.9f, 0.75f}).isApprox(four(1, 1), 1e-4f));
+    for (const std::string &w : half.warnings) CHECK(w.find("KHR_texture_transform") == std::string::npos);
+}
+
+TEST_CASE("glTF KHR_texture_transform per slot: metallic-roughness with its own transform bakes exactly at the base colour's texels", "[texture][gltf][transform]") {
+    test::TempDir dir;
+    test::GltfBuilder g = texturedQuad("quad");
+    test::writeFile(dir.file("four.png"), fourTexelPng());
+    // Metallic (blue) 0 in the left column, 1 in the right; read through offset (0.5, 0), repeating.
+    test::writeFile(dir.file("mr.png"), test::pngBytes(2, 2, 3, {0, 255, 0, 0, 255, 255, 0, 255, 0, 0, 255, 255}));
+    g.j["images"] = {{{"uri", "four.png"}}, {{"uri", "mr.png"}}};
+    g.j["samplers"] = {{{"magFilter", 9728}, {"wrapS", 10497}, {"wrapT", 10497}}};
+    g.j["textures"] = {{{"source", 0}, {"sampler", 0}}, {{"source", 1}, {"sampler", 0}}};
+    nlohmann::json mr = textureTransform({{"offset", {0.5, 0}}});
+    mr["index"] = 1;
+    g.j["materials"] = {{{"name", "mixed"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicRoughnessTexture", mr}}}}};
+    const Scene s = loadScene(test::writeFile(dir.file("mr.gltf"), g.text()));
+    // At u = 0.25 the metallic-roughness texture is read at u' = 0.75: metal, no diffuse, specular = base colour.
+    // At u = 0.75 it is read at 1.25, which repeats to 0.25: dielectric, diffuse = base colour.
+    PointBsdf h;
+    const auto *left = dynamic_cast<const GGX *>(bsdfAt(s, {0.25f, 0.25f}, h));
+    REQUIRE(left);
+    CHECK(left->diffuseReflectance().isZero(1e-5f));
+    CHECK(left->specularReflectance().isApprox(four(0, 0), 1e-4f));
+    CHECK(diffuseAt(s, {0.75f, 0.75f}).isApprox(four(1, 1), 1e-4f));
+    // The bake's approximation between the base colour's periods is said once, naming the material's path.
+    size_t said = 0;
+    for (const std::string &w : s.warnings) said += w.find("/materials/0/pbrMetallicRoughness: the base colour and metallic-roughness textures' KHR_texture_transform differ") != std::string::npos;
+    CHECK(said == 1);
+}
+
+TEST_CASE("glTF KHR_texture_transform on a normal map: the tangent follows the image's transformed u axis", "[texture][gltf][transform][normal-map]") {
+    test::TempDir dir;
+    // One texel: tangent-space (sin 30, 0, cos 30), a tilt toward the image's +u.
+    const float sx = 0.5f, cz = std::sqrt(0.75f);
+    auto byte = [](float v) { return (unsigned char)std::lround((v + 1.0f) * 0.5f * 255.0f); };
+    test::writeFile(dir.file("n.png"), test::pngBytes(1, 1, 3, {byte(sx), byte(0), byte(cz)}));
+    test::GltfBuilder g = texturedQuad("quad");
+    g.j["images"] = {{{"uri", "n.png"}}};
+    g.j["textures"] = {{{"source", 0}}};
+    auto normalAt = [&](const nlohmann::json &info, const std::string &name) {
+        g.j["materials"] = {{{"normalTexture", info}}};
+        const Scene s = loadScene(test::writeFile(dir.file(name), g.text()));
+        const Accel accel(s);
+        Hit hit;
+        REQUIRE(accel.intersect(Ray(Point3f(0.5f, 0.5f, 1), Vector3f(0, 0, -1)), hit));
+        return makeShadingPoint(s, hit, Vector3f(0, 0, 1)).frame.n;
+    };
+    // The quad's u runs along +x: untransformed, the normal tilts toward +x.
+    CHECK(normalAt({{"index", 0}}, "plain.gltf").isApprox(Normal3f(sx, 0, cz), 1e-2f));
+    // A quarter turn, u' = v (+ offset): the image's u runs along the quad's +y, and so does the tilt.
+    nlohmann::json turned = textureTransform({{"offset", {0, 1}}, {"rotation", 1.5707963267948966}});
+    turned["index"] = 0;
+    CHECK(normalAt(turned, "turned.gltf").isApprox(Normal3f(0, sx, cz), 1e-2f));
+}
+
+namespace {
+
+/// texturedQuad with a second texture coordinate set: TEXCOORD_1 mirrors TEXCOORD_0 in u.
+test::GltfBuilder twoSetQuad() {
+    test::GltfBuilder g = texturedQuad("quad");
+    g.j["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = g.accessor(std::vector<float>{1, 0, 0, 0, 0, 1, 1, 1}, test::kFloat, "VEC2", 4);
+    return g;
+}
+
+} // namespace
+
+TEST_CASE("glTF TEXCOORD_n: a primitive reads the set its material's textures name, the extension's texCoord overriding", "[texture][gltf][texcoord]") {
+    test::TempDir dir;
+    const test::GltfBuilder g = twoSetQuad();
+    const std::vector<Point2f> set1 = {{1, 0}, {0, 0}, {0, 1}, {1, 1}};
+    for (const nlohmann::json &info : {nlohmann::json{{"texCoord", 1}}, textureTransform({{"texCoord", 1}})}) {
+        INFO(info.dump());
+        const Scene s = loadScene(fourTexelGltf(dir, g, baseColourMaterial(info), "set1.gltf"));
+        const TriangleMesh &mesh = s.objects[0].mesh;
+        REQUIRE(mesh.uvs.size() == 4);
+        for (size_t v = 0; v < 4; ++v) CHECK(mesh.uvs[v] == set1[v]);
+        // Position (0.25, 0.25) has u = 0.75 in set 1: the right column.
+        Hit hit;
+        REQUIRE(Accel(s).intersect(Ray(Point3f(0.25f, 0.25f, 1), Vector3f(0, 0, -1)), hit));
+        CHECK(diffuseAt(s, hit.uv).isApprox(four(1, 0), 1e-4f));
+        CHECK(s.warnings.empty());
+    }
+    // A base colour on set 1 and a normal map on set 0: set 1 for both, and one warning naming the material.
+    nlohmann::json m = baseColourMaterial({{"texCoord", 1}});
+    m["name"] = "two-sets";
+    m["normalTexture"] = {{"index", 0}};
+    const Scene mixed = loadScene(fourTexelGltf(dir, g, m, "mixed.gltf"));
+    CHECK(mixed.objects[0].mesh.uvs[0] == set1[0]);
+    REQUIRE(mixed.warnings.size() == 1);
+    CHECK(mixed.warnings[0].find("/materials/0 ('two-sets')") != std::string::npos);
+    CHECK(mixed.warnings[0].find("TEXCOORD_1") != std::string::npos);
+}
+
+TEST_CASE("glTF texture bad input: a transform's non-numeric offset or zero scale, a texCoord naming a missing set", "[texture][gltf][bad-input]") {
+    test::TempDir dir;
+    const test::GltfBuilder g = texturedQuad("quad");
+    const std::string slot = "/materials/0/pbrMetallicRoughness/baseColorTexture";
+    const std::vector<std::pair<nlohmann::json, std::string>> cases = {
+        {textureTransform({{"offset", {"a", 0}}}), slot + "/extensions/KHR_texture_transform/offset/0: expected a finite number"},
+        {textureTransform({{"offset", 1}}), slot + "/extensions/KHR_texture_transform/offset: expected an array of two numbers"},
+        {textureTransform({{"rotation", "x"}}), slot + "/extensions/KHR_texture_transform/rotation: expected a finite number"},
+        {textureTransform({{"scale", {0, 1}}}), slot + "/extensions/KHR_texture_transform/scale: components must be non-zero"},
+        {textureTransform({{"texCoord", -1}}), slot + "/extensions/KHR_texture_transform/texCoord: expected an integer >= 0"},
+        {textureTransform({{"texCoord", 2}}), slot + "/extensions/KHR_texture_transform/texCoord: names TEXCOORD_2, which /meshes/0/primitives/0/attributes does not have"},
+        {{{"texCoord", 3}}, slot + "/texCoord: names TEXCOORD_3"},
+    };
+    for (const auto &[info, part] : cases) {
+        const std::string bad = fourTexelGltf(dir, g, baseColourMaterial(info), "bad.gltf");
+        const std::string e = errorOf([&] { loadScene(bad); });
+        INFO(info.dump() << ": " << e);
+        CHECK(e.rfind(bad + ": " + part, 0) == 0);
+        CHECK(e.find('\n') == std::string::npos);
+    }
+}
+
+TEST_CASE("a JSON texture entry's uv_transform maps uv before the lookup, and a singular one is refused", "[texture][scene][transform]") {
+    test::TempDir dir;
+    test::writeFile(dir.file("four.png"), fourTexelPng());
+    // uv' = (v, 1 - u): the quarter turn of glTF's example, as rows [[a, b, tx], [c, d, ty]].
+    const nlohmann::json entry = {{"texture", "four.png"}, {"filter", "nearest"}, {"uv_transform", {{0, 1, 0}, {-1, 0, 1}}}};
+    const Scene s = loadScene(test::writeFile(dir.file("t.json"), quadScene({{"type", "diffuse"}, {"albedo", entry}})));
+    PointBsdf h;
+    CHECK(bsdfAt(s, {0.25f, 0.25f}, h)->diffuseReflectance().isApprox(four(0, 1), 1e-4f));
+    CHECK(bsdfAt(s, {0.75f, 0.75f}, h)->diffuseReflectance().isApprox(four(1, 0), 1e-4f));
+    nlohmann::json singular = entry;
+    singular["uv_transform"] = {{1, 2, 0}, {2, 4, 0}};
+    const std::string bad = test::writeFile(dir.file("b.json"), quadScene({{"type", "diffuse"}, {"albedo", singular}}));
+    const std::string e = errorOf([&] { loadScene(bad); });
+    INFO(e);
+    CHECK(e.rfind(bad + ": materials.m.albedo.uv_transform: the 2x2 part", 0) == 0);
 }

@@ -85,7 +85,8 @@ Color3f radianceAt(const Accel &accel, const Emitters &emitters, const PathTrace
     return L;
 }
 
-void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, SampleBatch &batch, Color3f *L, RayCounters &rays) {
+void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, bool countEmission, SampleBatch &batch, Color3f *L,
+                   RayCounters &rays) {
     // Every path of the batch advances one vertex per wave: its light samples and its continuation are drawn as
     // radianceAt draws them, then all the wave's shadow rays and all its continuation rays are traced in packets
     // (docs/algorithms.md §8.6). Each path keeps its own generator, so a path's numbers and sums are radianceAt's.
@@ -95,8 +96,8 @@ void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTrace
     for (size_t i = 0; i < batch.size(); ++i) {
         L[i] = Color3f::Zero();
         if (!batch.found[i]) continue;
-        if (batch.points[i].material->isEmitter()) L[i] += emitted(batch.points[i]);
-        else paths.push_back(i);
+        if (!batch.points[i].material->isEmitter()) paths.push_back(i);
+        else if (countEmission) L[i] += emitted(batch.points[i]);
     }
     std::vector<LightCandidate> candidates;
     std::vector<size_t> candidateEnd;
@@ -108,8 +109,10 @@ void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTrace
         candidates.clear();
         candidateEnd.clear();
         continuations.clear();
+        const bool firstVertex = depth == 0 && !batch.firsts.empty(); // its light samples come from the FirstDirect streams
         for (size_t s : paths) {
-            directLightCandidates(accel, emitters, batch.points[s], settings.mis, settings.lightSamples, batch.rngs[s], candidates);
+            directLightCandidates(accel, emitters, batch.points[s], settings.mis, settings.lightSamples, firstVertex ? batch.firsts[s].rng : batch.rngs[s],
+                                  candidates);
             candidateEnd.push_back(candidates.size());
             continuations.push_back(continuation(batch.points[s], settings, depth, accel.sceneScale(), batch.rngs[s]));
         }
@@ -122,7 +125,12 @@ void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTrace
             Color3f direct = Color3f::Zero();
             for (; j < candidateEnd[k]; ++j)
                 if (!blocked[j]) direct += candidates[j].value;
-            L[s] += throughput[s] * direct;
+            if (firstVertex) {
+                batch.firsts[s].value = direct;
+                L[s] += direct; // throughput is 1 at the first hit
+            } else {
+                L[s] += throughput[s] * direct;
+            }
             if (!continuations[k]) continue;
             throughput[s] *= continuations[k]->weight;
             pathRays.push_back(continuations[k]->ray);

@@ -32,28 +32,31 @@ struct PathTracerSettings {
     PathBatching batching = PathBatching::Waves;
 };
 
-/// Camera samples shaded together: each one's first hit (its shading point where found is 1), its generator (drawn
-/// up to the camera ray) and its pixel.
-struct SampleBatch {
-    std::vector<ShadingPoint> points;
-    std::vector<PCG32> rngs;
-    std::vector<uint64_t> pixels;
-    std::vector<uint8_t> found;
-    size_t size() const { return points.size(); }
-    void clear() {
-        points.clear();
-        rngs.clear();
-        pixels.clear();
-        found.clear();
-    }
-};
-
 /// The first hit's direct light (its light samples' term) drawn from a stream of its own, and its value: what a
 /// cache's gather keeps of each stratum so that a moving light's effect on the hit can be re-shaded later with the
 /// same light samples (docs/algorithms.md §1.9).
 struct FirstDirect {
     PCG32 rng;
     Color3f value = Color3f::Zero();
+};
+
+/// Samples shaded together (a tile's camera samples, a record's gather strata): each one's first hit (its shading
+/// point where found is 1), its generator (drawn up to its ray) and its pixel; firsts, when not empty, holds each
+/// sample's FirstDirect (radianceAt's `first`).
+struct SampleBatch {
+    std::vector<ShadingPoint> points;
+    std::vector<PCG32> rngs;
+    std::vector<uint64_t> pixels;
+    std::vector<uint8_t> found;
+    std::vector<FirstDirect> firsts;
+    size_t size() const { return points.size(); }
+    void clear() {
+        points.clear();
+        rngs.clear();
+        pixels.clear();
+        found.clear();
+        firsts.clear();
+    }
 };
 
 /// Radiance leaving the shading point sp toward sp's wo, by path tracing from it.
@@ -66,11 +69,13 @@ struct FirstDirect {
 Color3f radianceAt(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const ShadingPoint &sp, bool countEmission,
                    PCG32 &rng, RayCounters &rays, FirstDirect *first = nullptr);
 
-/// radianceAt(..., countEmission = true, ...) of every sample of the batch with a first hit (L[i] = 0 for the others),
-/// the batch's paths traced together a vertex at a time with their rays in packets (docs/algorithms.md §8.6). Each
-/// sample draws from its own generator the numbers radianceAt would, so the two agree but for the rounding of
-/// Embree's packet and single-ray kernels. The batch's points become the paths' later vertices.
-void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, SampleBatch &batch, Color3f *L, RayCounters &rays);
+/// radianceAt(..., countEmission, ..., first) of every sample of the batch with a first hit (L[i] = 0 for the others;
+/// first the sample's batch.firsts entry, or none where firsts is empty), the batch's paths traced together a vertex at
+/// a time with their rays in packets (docs/algorithms.md §8.6). Each sample draws from its own generators the numbers
+/// radianceAt would, so the two agree but for the rounding of Embree's packet and single-ray kernels. The batch's
+/// points become the paths' later vertices.
+void radianceBatch(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, bool countEmission, SampleBatch &batch, Color3f *L,
+                   RayCounters &rays);
 
 /// radianceAt the shading point of `hit`, seen along ray.
 inline Color3f radianceFromHit(const Accel &accel, const Emitters &emitters, const PathTracerSettings &settings, const Ray &ray, const Hit &hit,

@@ -29,7 +29,7 @@ FrameResult renderFrame(Accel &accel, int frame, const RenderSettings &settings,
     const Camera camera = frameCamera(accel.scene(), frame, settings);
     if (settings.pt.batching == PathBatching::Waves)
         return renderImageBatched(accel, camera, frame, settings, progress, none, [&](SampleBatch &batch, RayCounters &rays, NoCounters &, Color3f *L) {
-            radianceBatch(accel, emitters, settings.pt, batch, L, rays);
+            radianceBatch(accel, emitters, settings.pt, true, batch, L, rays);
         });
     return renderImage(accel, camera, frame, settings, progress, none, [&](const ShadingPoint &first, PCG32 &rng, RayCounters &rays, NoCounters &, uint64_t) {
         return radianceAt(accel, emitters, settings.pt, first, true, rng, rays);

@@ -3,8 +3,10 @@
 #include "core/util/binary_io.h"
 #include "radiance/cache/hemisphere.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace trc {
 
@@ -94,6 +96,10 @@ PCG32 stratumRng(uint64_t key, size_t i, StratumStream stream) {
     return PCG32(k, mix64(k));
 }
 
+/// A stratum's distance: its hit's, floored at the footprint. Distances below one pixel footprint are below what the
+/// cache can resolve (and a hit at t = 0 in a concave corner would make the gradients divide by zero).
+static float stratumDistance(const Hit &hit, const RecordPlacement &at) { return std::max(hit.t, at.footprint); }
+
 // One jittered ray per stratum (docs/algorithms.md §3.1, 3.2): radiance leaving the hit toward p (emission excluded),
 // distance floored at the footprint, nothing below the geometric surface.
 StratumSample traceStratum(const GatherContext &g, const RecordPlacement &at, const Point3f &origin, const Vector3f &d, uint64_t key, size_t i, RayCounters &rays) {
@@ -103,14 +109,53 @@ StratumSample traceStratum(const GatherContext &g, const RecordPlacement &at, co
     ++rays.indirect;
     Hit hit;
     if (!g.accel.intersect(ray, hit)) return out;
-    // Distances below one pixel footprint are below what the cache can resolve (and a hit at
-    // t = 0 in a concave corner would make the gradients divide by zero): clamp them there.
-    out.distance = std::max(hit.t, at.footprint);
+    out.distance = stratumDistance(hit, at);
     out.hit = hit;
     PCG32 rng = stratumRng(key, i, StratumStream::Path);
     FirstDirect first{stratumRng(key, i, StratumStream::Direct)};
     out.radiance = radianceFromHit(g.accel, g.emitters, g.settings.pathTracing, ray, hit, false, rng, rays, &first);
     out.direct = first.value;
+    return out;
+}
+
+std::vector<StratumSample> traceStrata(const GatherContext &g, const RecordPlacement &at, const Point3f &origin, const std::vector<StratumRay> &strata,
+                                       uint64_t key, RayCounters &rays) {
+    std::vector<StratumSample> out(strata.size());
+    if (g.settings.pathTracing.batching == PathBatching::Single) {
+        for (size_t j = 0; j < strata.size(); ++j) out[j] = traceStratum(g, at, origin, strata[j].d, key, strata[j].index, rays);
+        return out;
+    }
+    // The strata above the geometric surface (the others get no light), traced together: one origin, so the first
+    // packets are coherent; each stratum's path draws from its own streams, as traceStratum's.
+    std::vector<size_t> traced;
+    std::vector<Ray> gatherRays;
+    for (size_t j = 0; j < strata.size(); ++j)
+        if (strata[j].d.dot(at.ng) > 0.0f) {
+            traced.push_back(j);
+            gatherRays.emplace_back(origin, strata[j].d);
+        }
+    const size_t n = gatherRays.size();
+    rays.indirect += n;
+    std::vector<Hit> hits(n);
+    SampleBatch batch;
+    batch.found.assign(n, 0);
+    g.accel.intersect(gatherRays.data(), n, hits.data(), batch.found.data());
+    for (size_t k = 0; k < n; ++k) {
+        const size_t i = strata[traced[k]].index;
+        batch.points.push_back(batch.found[k] ? makeShadingPoint(g.accel.scene(), hits[k], -gatherRays[k].d) : ShadingPoint());
+        batch.rngs.push_back(stratumRng(key, i, StratumStream::Path));
+        batch.firsts.push_back({stratumRng(key, i, StratumStream::Direct)});
+    }
+    std::vector<Color3f> L(n);
+    radianceBatch(g.accel, g.emitters, g.settings.pathTracing, false, batch, L.data(), rays);
+    for (size_t k = 0; k < n; ++k) {
+        if (!batch.found[k]) continue;
+        StratumSample &o = out[traced[k]];
+        o.radiance = L[k];
+        o.distance = stratumDistance(hits[k], at);
+        o.hit = hits[k];
+        o.direct = batch.firsts[k].value;
+    }
     return out;
 }
 
@@ -124,9 +169,11 @@ void gatherStrata(const GatherContext &g, const RecordPlacement &at, const Frame
         trace->directTraced.assign(h.dirs.size(), Color3f::Zero());
         trace->key = key;
     }
-    const Point3f origin = offsetRayOrigin(at.p, at.ng, g.accel.sceneScale());
+    std::vector<StratumRay> strata;
+    for (size_t i = 0; i < h.dirs.size(); ++i) strata.push_back({i, frame.toWorld(h.dirs[i])});
+    const std::vector<StratumSample> samples = traceStrata(g, at, offsetRayOrigin(at.p, at.ng, g.accel.sceneScale()), strata, key, rays);
     for (size_t i = 0; i < h.dirs.size(); ++i) {
-        const StratumSample s = traceStratum(g, at, origin, frame.toWorld(h.dirs[i]), key, i, rays);
+        const StratumSample &s = samples[i];
         h.radiance[i] = s.radiance;
         h.distance[i] = s.distance;
         if (trace) {

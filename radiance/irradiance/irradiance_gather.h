@@ -86,6 +86,18 @@ struct StratumSample {
 /// Stratum i's ray from `origin` along the world direction d at `at`, drawing from the streams stratumRng(key, i, ...).
 StratumSample traceStratum(const GatherContext &g, const RecordPlacement &at, const Point3f &origin, const Vector3f &d, uint64_t key, size_t i, RayCounters &rays);
 
+/// One stratum to trace: its index (which names its streams) and its world direction.
+struct StratumRay {
+    size_t index;
+    Vector3f d;
+};
+
+/// traceStratum of each of `strata`, in order. With the gather's PathBatching::Waves (the default) their paths are
+/// traced together in waves with their rays in packets (docs/algorithms.md §8.6), which agrees with traceStratum but
+/// for the rounding of Embree's packet kernels; with Single, one at a time by traceStratum.
+std::vector<StratumSample> traceStrata(const GatherContext &g, const RecordPlacement &at, const Point3f &origin, const std::vector<StratumRay> &strata,
+                                       uint64_t key, RayCounters &rays);
+
 /// The record at `at`. Each gather ray's radiance is the light leaving its hit
 /// toward p by path tracing (emission excluded: direct light is per pixel).
 IrradianceRecord computeIrradianceRecord(const GatherContext &g, const RecordPlacement &at, PCG32 &rng, RayCounters &rays, GatherTrace *trace = nullptr);

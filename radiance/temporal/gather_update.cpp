@@ -103,6 +103,8 @@ UpdatedGather updateGather(const GatherContext &g, const ChangeSources &sources,
     const PathTracerSettings &pt = g.settings.pathTracing;
     // docs/algorithms.md §1.9: the kept strata's share of indirect light at s, and the change of their direct light.
     double indirectBorn = 0.0, radianceBorn = 0.0, total = 0.0, directBorn = 0.0, directChange = 0.0;
+    std::vector<uint8_t> kept(born.hits.size(), 0); // above the surface and kept as it is
+    std::vector<StratumRay> retrace;
     for (size_t i = 0; i < born.hits.size(); ++i) {
         directBorn += luminance(born.directTraced[i]);
         const Vector3f d = frame.toWorld(born.strata.dirs[i]);
@@ -114,12 +116,12 @@ UpdatedGather updateGather(const GatherContext &g, const ChangeSources &sources,
             indirectBorn += std::max(0.0f, L - luminance(born.direct[i]));
         }
         if (what == StratumUpdate::Keep) {
-            total += L;
+            kept[i] = 1;
             continue;
         }
         StratumChange c{uint32_t(i), {}, what == StratumUpdate::Retrace};
         if (c.retraced) {
-            c.now = traceStratum(g, at, origin, d, born.key, i, rays);
+            retrace.push_back({i, d}); // traced below, all together
             ++u.retraced;
         } else {
             // docs/algorithms.md §1.9: L' = L - D + D', D' by the hit's own light samples at frame t.
@@ -130,8 +132,15 @@ UpdatedGather updateGather(const GatherContext &g, const ChangeSources &sources,
             c.now.radiance = reshadedRadiance(born.strata.radiance[i], born.direct[i], c.now.direct);
             ++u.reshaded;
         }
-        total += luminance(c.now.radiance);
         u.changes.push_back(c);
+    }
+    const std::vector<StratumSample> traced = traceStrata(g, at, origin, retrace, born.key, rays);
+    for (size_t c = 0, j = 0; c < u.changes.size(); ++c)
+        if (u.changes[c].retraced) u.changes[c].now = traced[j++];
+    // The strata's radiance now, summed in stratum order.
+    for (size_t i = 0, c = 0; i < born.hits.size(); ++i) {
+        if (kept[i]) total += luminance(born.strata.radiance[i]);
+        else if (c < u.changes.size() && u.changes[c].index == i) total += luminance(u.changes[c++].now.radiance);
     }
     // The kept hits' direct light now against when they were traced: the re-shaded ones' from the changes, the others'
     // as the trace holds it (equal once nothing has re-shaded them; else their last re-shade's).

@@ -240,3 +240,38 @@ TEST_CASE("a glossy record beside a steadily moving sphere ends its life before 
     }
 }
 
+
+TEST_CASE("a gather's strata traced together in waves equal the same strata traced one at a time", "[gather][packets]") {
+    // traceStrata's waves (docs/algorithms.md §8.6) against PathBatching::Single, traceStratum one stratum at a time,
+    // from the same streams: they agree stratum for stratum (radiance, distance, hit, the first vertex's direct light),
+    // with paths that bounce (2 gather bounces) and a moving sphere between keys.
+    for (int bounces : {0, 2}) {
+        const Sequence s(movingScene(2.4f, 1.6f), bounces, true);
+        for (int t : {0, 5}) {
+            GatherSettings single = s.job.cache.gather;
+            single.pathTracing.batching = PathBatching::Single;
+            const GatherContext waves = s.gather(t), oneByOne{waves.accel, waves.emitters, single};
+            const RecordPlacement at = floorPoint(-0.3f);
+            HemisphereStrata a(12, phiDivisions(12)), b(12, phiDivisions(12));
+            GatherTrace ta, tb;
+            PCG32 ra = recordRng(s.job.render, t, 31), rb = ra;
+            RayCounters waveRays, singleRays;
+            gatherStrata(waves, at, Frame(at.n), a, ra, waveRays, &ta);
+            gatherStrata(oneByOne, at, Frame(at.n), b, rb, singleRays, &tb);
+            size_t hits = 0, lit = 0;
+            for (size_t i = 0; i < a.dirs.size(); ++i) {
+                INFO("bounces " << bounces << ", frame " << t << ", stratum " << i);
+                CHECK(((a.radiance[i] - b.radiance[i]).abs() <= 1e-5f * b.radiance[i].abs() + 1e-9f).all());
+                CHECK(a.distance[i] == Approx(b.distance[i]).epsilon(1e-5));
+                CHECK(ta.hits[i].object == tb.hits[i].object);
+                CHECK(((ta.direct[i] - tb.direct[i]).abs() <= 1e-5f * tb.direct[i].abs() + 1e-9f).all());
+                hits += std::isfinite(b.distance[i]);
+                lit += (b.radiance[i] > 0.0f).any();
+            }
+            CHECK(hits > a.dirs.size() / 2);
+            CHECK(lit > a.dirs.size() / 4);
+            CHECK(waveRays.indirect == singleRays.indirect);
+            CHECK(waveRays.shadow == singleRays.shadow);
+        }
+    }
+}

@@ -56,7 +56,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tool_util import TRC_LUMINANCE, InputError, Parser, write_atomic, write_table  # noqa: E402
+from tool_util import TRC_LUMINANCE, InputError, Parser, machine, write_atomic, write_table  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = ",".join(f"scenes/{s}.json" for s in ["cornell-box", "diffuse-room", "flythrough", "ghosting", "glossy-spheres",
@@ -68,22 +68,6 @@ PART_LABEL = {"band": "band limit", "interp": "interpolation", "noise": "record 
 def log(a, text):
     if not a.quiet:
         print(text, file=sys.stderr, flush=True)
-
-
-def machine():
-    """lscpu's model name and the widest vector ISA its flags name."""
-    model, flags = "unknown CPU", ""
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                model = line.split(":", 1)[1].strip()
-            elif line.startswith("Flags:"):
-                flags = " " + line.split(":", 1)[1] + " "
-    except OSError:
-        pass
-    isa = next((n for f, n in [("avx512f", "AVX-512"), ("avx2", "AVX2"), ("avx", "AVX"), ("sse4_2", "SSE4.2"), ("asimd", "NEON")]
-                if f" {f} " in flags), "unknown ISA")
-    return f"{model}, {isa}, {os.cpu_count()} cores"
 
 
 def frame_exr(folder, frame):

@@ -10,8 +10,8 @@ the same frame converted; seconds: mi.render alone, which like trc's leaves out 
 its BVH (mi.load_dict); the time with the conversion and mi.load_dict is also written; both after one
 untimed warm-up render at the same size and spp, so the first JIT compile is left out). Each is run --runs times,
 alternating, and the fastest run counts (the machine's other load only ever slows a run down). Both use
-every core (trc's default threads; Dr.Jit's LLVM backend uses all cores). Prints a table and writes
---out as JSON.
+every core (trc's default threads; Dr.Jit's LLVM backend uses all cores). Prints the machine (lscpu's CPU
+model, its widest vector ISA, the cores) and the date, then a table, and writes --out as JSON with them.
 
 Options and defaults:
   --scenes LIST     comma-separated scene files (default: every shipped scene: scenes/cornell-box.json,
@@ -37,7 +37,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import mitsuba_scene as ms  # noqa: E402
-from tool_util import InputError, Parser  # noqa: E402
+from tool_util import InputError, Parser, machine  # noqa: E402
 
 PROG = "pt_speed.py"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -110,6 +110,8 @@ def main(argv=None):
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
     rows = []
+    where = machine()
+    print(f"{PROG}: {where}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
     print(f"{'scene':16s} {'size':>5s} {'trc s':>8s} {'Mitsuba s':>10s} {'trc/Mitsuba':>12s} {'Mitsuba s with load':>20s}")
     with tempfile.TemporaryDirectory() as tmp:
         for scene in args.scene_paths:
@@ -132,7 +134,7 @@ def main(argv=None):
                 print(f"{name:16s} {size:5d} {row['trc_seconds']:8.3f} {row['mitsuba_seconds']:10.3f} {row['ratio']:12.2f} {row['mitsuba_seconds_with_load']:20.3f}", flush=True)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out + ".tmp", "w") as f:
-        json.dump({"runs": args.runs, "variant": args.variant, "rows": rows}, f, indent=1)
+        json.dump({"machine": where, "date": time.strftime("%Y-%m-%d", time.gmtime()), "runs": args.runs, "variant": args.variant, "rows": rows}, f, indent=1)
     os.replace(args.out + ".tmp", args.out)
     return 0
 

@@ -32,8 +32,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from temporal_reuse import log, machine, trc_run  # noqa: E402
-from tool_util import InputError, Parser, write_atomic, write_table  # noqa: E402
+from temporal_reuse import log, trc_run  # noqa: E402
+from tool_util import InputError, Parser, machine, write_atomic, write_table  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

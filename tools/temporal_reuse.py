@@ -36,7 +36,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tool_util import InputError, Parser, write_atomic, write_table  # noqa: E402
+from tool_util import InputError, Parser, machine, write_atomic, write_table  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = "scenes/sliding-sphere.json,scenes/glossy-spheres.json,scenes/moving-light.json,scenes/ghosting.json,scenes/flythrough.json"
@@ -86,16 +86,6 @@ def diff(a, test, ref):
 def ratio(x, y):
     """x / y as a table cell; where y is 0 (no flicker at all, a still sequence), the value itself."""
     return f"{x / y:.2f}x" if y > 0 else f"{x:.2g} (off: 0)"
-
-
-def machine():
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "unknown CPU"
 
 
 def main():

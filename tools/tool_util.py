@@ -2,6 +2,7 @@
 
 import argparse
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -48,3 +49,19 @@ def write_table(out_dir, lines):
     os.replace(tmp, os.path.join(out_dir, "table.md"))
     print(text, end="")
     return text
+
+
+def machine():
+    """lscpu's model name and the widest vector ISA its flags name."""
+    model, flags = "unknown CPU", ""
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
+            if line.startswith("Model name:"):
+                model = line.split(":", 1)[1].strip()
+            elif line.startswith("Flags:"):
+                flags = " " + line.split(":", 1)[1] + " "
+    except OSError:
+        pass
+    isa = next((n for f, n in [("avx512f", "AVX-512"), ("avx2", "AVX2"), ("avx", "AVX"), ("sse4_2", "SSE4.2"), ("asimd", "NEON")]
+                if f" {f} " in flags), "unknown ISA")
+    return f"{model}, {isa}, {os.cpu_count()} cores"

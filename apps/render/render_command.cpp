@@ -314,6 +314,7 @@ int renderCommand(const std::vector<std::string> &argv) {
                                 {"seconds_shading_plan", planSeconds},
                                 {"seconds_scene_load", loadSeconds},
                                 {"seconds_bvh_build", accel.buildSeconds()},
+                                {"packet_width", accel.packetWidth()},
                                 {"frames", nlohmann::json::array()}};
         if (cached) stats["temporal"] = {{"mode", temporalModeNames().name(temporal.mode)}, {"never_expire", temporal.neverExpire}, {"max_lifespan", maxLifespanJson(maxLifespanFor(job.temporal, temporal.mode))}, {"why", temporal.why}};
         const int resumeAt = saved ? std::max(job.firstFrame, saved->nextFrame) : job.firstFrame;

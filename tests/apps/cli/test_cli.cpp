@@ -31,6 +31,9 @@ TEST_CASE("trc render writes EXR, PNG and stats.json", "[cli]") {
     const auto stats = nlohmann::json::parse(slurp(outDir + "/stats.json"));
     for (const char *k : {"trc_version", "scene", "settings", "effects", "frames", "total_seconds", "peak_rss_mb"}) CHECK(stats.contains(k));
     CHECK(stats["settings"]["spp"] == 2);
+    // The Embree packet width, asked of the CPU at run time (docs/algorithms.md §8.6).
+    REQUIRE(stats.contains("packet_width"));
+    CHECK((stats["packet_width"] == 4 || stats["packet_width"] == 8 || stats["packet_width"] == 16));
     CHECK(stats["settings"]["resolution"] == nlohmann::json({24, 16}));
     CHECK(stats["settings"]["frames"] == nlohmann::json({3, 4}));
     REQUIRE(stats["frames"].size() == 2);
@@ -274,7 +277,7 @@ TEST_CASE("trc info and trc compare sample a glTF scene's animation at --fps as 
     CHECK(c12.err.find("--frames") != std::string::npos);
 }
 
-TEST_CASE("--help lists every option with its default", "[cli]") {
+TEST_CASE("trc render --help lists every option with its default", "[cli]") {
     test::TempDir dir;
     const Run r = runTrc(dir, "render --help");
     CHECK(r.status == 0);

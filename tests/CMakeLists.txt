@@ -50,6 +50,9 @@ add_executable(trc_tests
   radiance/temporal/test_temporal.cpp)
 # stb (stb_image_write) writes the PNGs and JPEGs test_texture.cpp decodes.
 target_link_libraries(trc_tests PRIVATE trc_app Catch2::Catch2WithMain PkgConfig::STB)
+# Every test file parses Catch2, Eigen and nlohmann::json: parsed once into a precompiled header instead (CI's two
+# builds of the tests on 2 cores).
+target_precompile_headers(trc_tests PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
 # Mitsuba 3 reference checks (tools/*.py), run with the project's venv (setup.sh creates it).
 # TRC_PYTHON may point at another venv with the same requirements (tools/requirements.txt).
 set(TRC_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python of the tools venv (Mitsuba 3 tests)")

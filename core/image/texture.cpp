@@ -68,7 +68,7 @@ int wrapIndex(int i, int n, TextureWrap wrap) {
 UvTransform UvTransform::fromOffsetRotationScale(const Vector2f &offset, float rotation, const Vector2f &scale) {
     const float c = std::cos(rotation), s = std::sin(rotation);
     UvTransform t;
-    // KHR_texture_transform: uv' = T R S uv with R = [cos sin; -sin cos] in glTF's v-down uv (KhronosGroup/glTF#1563); docs/algorithms.md §7.8.
+    // KHR_texture_transform: uv' = T R S uv with R = [cos sin; -sin cos] in glTF's v-down uv, the sense docs/algorithms.md §7.8 derives.
     t.linear << c * scale.x(), s * scale.y(), -s * scale.x(), c * scale.y();
     t.offset = offset;
     return t;

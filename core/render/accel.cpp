@@ -254,6 +254,14 @@ template <class Rays> void setLane(Rays &r, int i, const Ray &ray) {
     r.flags[i] = 0;
 }
 
+/// Loads rayAt(0), ..., rayAt(m - 1) into a packet's first m lanes; the others repeat the last ray and are masked off.
+template <int W, class Rays, class RayAt> void loadPacket(Rays &r, int (&valid)[W], int m, RayAt &&rayAt) {
+    for (int i = 0; i < W; ++i) {
+        valid[i] = i < m ? -1 : 0;
+        setLane(r, i, rayAt(std::min(i, m - 1)));
+    }
+}
+
 } // namespace
 
 template <int W> void Accel::intersectPackets(const Ray *rays, size_t n, Hit *hits, uint8_t *found) const {
@@ -263,12 +271,8 @@ template <int W> void Accel::intersectPackets(const Ray *rays, size_t n, Hit *hi
         const int m = int(std::min<size_t>(W, n - b));
         alignas(64) typename Packet<W>::RayHit rh;
         alignas(64) int valid[W];
-        for (int i = 0; i < W; ++i) {
-            valid[i] = i < m ? -1 : 0;
-            setLane(rh.ray, i, rays[b + size_t(std::min(i, m - 1))]);
-            rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-        }
+        loadPacket(rh.ray, valid, m, [&](int i) -> const Ray & { return rays[b + size_t(i)]; });
+        for (int i = 0; i < W; ++i) rh.hit.geomID[i] = rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         RayTiming::run(RayTiming::Query::Intersect, [&] { Packet<W>::intersect(valid, top_, &ctx, rh); }, uint64_t(m));
         for (int i = 0; i < m; ++i) {
             found[b + size_t(i)] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
@@ -286,10 +290,7 @@ template <int W> void Accel::occludedPackets(const Ray *rays, size_t n, size_t s
         const int m = int(std::min<size_t>(W, n - b));
         alignas(64) typename Packet<W>::Rays r;
         alignas(64) int valid[W];
-        for (int i = 0; i < W; ++i) {
-            valid[i] = i < m ? -1 : 0;
-            setLane(r, i, *reinterpret_cast<const Ray *>(reinterpret_cast<const char *>(rays) + (b + size_t(std::min(i, m - 1))) * stride));
-        }
+        loadPacket(r, valid, m, [&](int i) -> const Ray & { return *reinterpret_cast<const Ray *>(reinterpret_cast<const char *>(rays) + (b + size_t(i)) * stride); });
         RayTiming::run(RayTiming::Query::Occluded, [&] { Packet<W>::occluded(valid, top_, &ctx, r); }, uint64_t(m));
         for (int i = 0; i < m; ++i) blocked[b + size_t(i)] = r.tfar[i] < 0.0f; // Embree sets tfar to -inf on a hit
     }

@@ -370,7 +370,7 @@ TEST_CASE("glTF KHR_texture_transform: the base colour is the texel the hand-com
     test::GltfBuilder g = texturedQuad("quad");
     g.j["extensionsUsed"] = {"KHR_lights_punctual", "KHR_texture_transform"};
     g.j["extensionsRequired"] = {"KHR_texture_transform"};
-    // A quarter turn after offset (0, 1): uv' = (v, 1 - u) (KhronosGroup/glTF#1563: counter-clockwise in v-down uv).
+    // A quarter turn after offset (0, 1): uv' = (v, 1 - u) (docs/algorithms.md §7.8: counter-clockwise in v-down uv).
     const double quarter = 1.5707963267948966;
     const Scene s = loadScene(fourTexelGltf(dir, g, baseColourMaterial(textureTransform({{"offset", {0, 1}}, {"rotation", quarter}})), "r.gltf"));
     // (0.25, 0.25) -> (0.25, 0.75): bottom left; (0.75, 0.25) -> (0.25, 0.25): top left; (0.75, 0.75) -> (0.75, 0.25): top right.
